@@ -1,0 +1,1 @@
+# api library: see its sources

@@ -1,0 +1,1 @@
+# db library: see its sources

@@ -1,0 +1,1 @@
+# server library: see its sources

@@ -1,0 +1,21 @@
+#include "solver/forest.h"
+
+namespace lookout::solver {
+
+std::string_view to_string(Level level) { return level == Level::high ? "high" : "low"; }
+
+std::optional<Level> parse_level(std::string_view text) {
+    if (text == "high") return Level::high;
+    if (text == "low") return Level::low;
+    return std::nullopt;
+}
+
+std::string_view to_string(Crs crs) { return crs == Crs::wgs84 ? "wgs84" : "planar"; }
+
+std::optional<Crs> parse_crs(std::string_view text) {
+    if (text == "planar") return Crs::planar;
+    if (text == "wgs84") return Crs::wgs84;
+    return std::nullopt;
+}
+
+}  // namespace lookout::solver

@@ -1,0 +1,53 @@
+#include "solver/giant_tour.h"
+
+#include "solver/split.h"
+
+namespace lookout::solver {
+
+double orders_km(const Instance& instance, const RoundOrders& orders) {
+    double km = 0;
+    for (const auto& order : orders) km += split_km(instance, order);
+    return km;
+}
+
+Plan decode(const Instance& instance, const RoundOrders& orders) {
+    Plan plan;
+    for (const auto& order : orders) {
+        Round round;
+        for (auto& stops : split_round(instance, order).sorties)
+            round.sorties.push_back(Sortie{std::move(stops), 0});
+        plan.rounds.push_back(std::move(round));
+    }
+    evaluate(instance, plan);
+    return plan;
+}
+
+RoundOrders orders_of(const Plan& plan) {
+    RoundOrders orders;
+    for (const Round& round : plan.rounds) {
+        auto& order = orders.emplace_back();
+        for (const Sortie& sortie : round.sorties)
+            order.insert(order.end(), sortie.stops.begin(), sortie.stops.end());
+    }
+    return orders;
+}
+
+bool is_valid(const Instance& instance, const RoundOrders& orders) {
+    if (static_cast<int>(orders.size()) != instance.rounds()) return false;
+    const auto n = static_cast<std::size_t>(instance.node_count());
+    std::vector<int> low_visits(n, 0);
+    for (const auto& order : orders) {
+        std::vector<int> high_visits(n, 0);
+        for (int node : order) {
+            if (node <= 0 || node >= instance.node_count()) return false;
+            ++(instance.is_high(node) ? high_visits : low_visits)[static_cast<std::size_t>(node)];
+        }
+        for (int node : instance.high())
+            if (high_visits[static_cast<std::size_t>(node)] != 1) return false;
+    }
+    for (int node : instance.low())
+        if (low_visits[static_cast<std::size_t>(node)] != 1) return false;
+    return true;
+}
+
+}  // namespace lookout::solver

@@ -1,0 +1,54 @@
+#pragma once
+// The immutable problem a solver works on: node numbering, distances, limits.
+
+#include <Eigen/Core>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "solver/forest.h"
+
+namespace lookout::solver {
+
+// The forest cannot be planned: a point out of reach, a bad parameter, or a forest
+// too large for the chosen algorithm. The message names the point and the limit.
+class InfeasibleInstance : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+// Node 0 is the base, node i is forest.points[i - 1].
+using DistanceMatrix = Eigen::MatrixXd;
+
+class Instance {
+  public:
+    // Validates the forest (rounds >= 1, unique names, finite coordinates, every point
+    // reachable within the UAV limits) and builds the distance matrix.
+    // Throws InfeasibleInstance.
+    explicit Instance(const Forest& forest);
+
+    double km(int from, int to) const { return km_(from, to); }
+    const DistanceMatrix& distances() const { return km_; }
+    int node_count() const { return static_cast<int>(km_.rows()); }
+    int point_count() const { return node_count() - 1; }
+    // Nodes of high- and low-level points, ascending.
+    std::span<const int> high() const { return high_; }
+    std::span<const int> low() const { return low_; }
+    bool is_high(int node) const { return node > 0 && is_high_[static_cast<std::size_t>(node)]; }
+    int rounds() const { return rounds_; }
+    const UavLimits& uav() const { return uav_; }
+    // True when a leg of this length is allowed.
+    bool leg_ok(double leg_km) const;
+    // True when some limit can split a round into several sorties.
+    bool has_limits() const { return uav_.max_leg_km || uav_.max_sortie_km; }
+
+  private:
+    DistanceMatrix km_;
+    std::vector<int> high_, low_;
+    std::vector<bool> is_high_;
+    int rounds_ = 1;
+    UavLimits uav_;
+};
+
+}  // namespace lookout::solver

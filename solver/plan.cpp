@@ -1,0 +1,107 @@
+#include "solver/plan.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lookout::solver {
+namespace {
+
+bool close(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); }
+
+std::string where(std::size_t r, std::size_t s) {
+    return "round " + std::to_string(r + 1) + " sortie " + std::to_string(s + 1);
+}
+
+}  // namespace
+
+double sortie_km(const Instance& instance, const std::vector<int>& stops) {
+    if (stops.empty()) return 0;
+    double km = instance.km(0, stops.front()) + instance.km(stops.back(), 0);
+    for (std::size_t i = 1; i < stops.size(); ++i) km += instance.km(stops[i - 1], stops[i]);
+    return km;
+}
+
+void evaluate(const Instance& instance, Plan& plan) {
+    plan.total_km = 0;
+    for (Round& round : plan.rounds) {
+        round.km = 0;
+        for (Sortie& sortie : round.sorties) {
+            sortie.km = sortie_km(instance, sortie.stops);
+            round.km += sortie.km;
+        }
+        plan.total_km += round.km;
+    }
+}
+
+std::vector<std::string> check_feasible(const Instance& instance, const Plan& plan) {
+    std::vector<std::string> problems;
+    const int n = instance.node_count();
+    if (static_cast<int>(plan.rounds.size()) != instance.rounds())
+        problems.push_back("plan has " + std::to_string(plan.rounds.size()) +
+                           " rounds, the forest asks for " + std::to_string(instance.rounds()));
+    std::vector<int> low_visits(static_cast<std::size_t>(n), 0);
+    double total_km = 0;
+    for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
+        const Round& round = plan.rounds[r];
+        std::vector<int> high_visits(static_cast<std::size_t>(n), 0);
+        double round_km = 0;
+        for (std::size_t s = 0; s < round.sorties.size(); ++s) {
+            const Sortie& sortie = round.sorties[s];
+            if (sortie.stops.empty()) problems.push_back(where(r, s) + " is empty");
+            bool nodes_ok = true;
+            for (int node : sortie.stops) {
+                if (node <= 0 || node >= n) {
+                    problems.push_back(where(r, s) + " visits unknown node " + std::to_string(node));
+                    nodes_ok = false;
+                } else if (instance.is_high(node)) {
+                    ++high_visits[static_cast<std::size_t>(node)];
+                } else {
+                    ++low_visits[static_cast<std::size_t>(node)];
+                }
+            }
+            if (!nodes_ok) continue;
+            const double km = sortie_km(instance, sortie.stops);
+            if (!close(sortie.km, km))
+                problems.push_back(where(r, s) + " reports " + std::to_string(sortie.km) +
+                                   " km, recomputed " + std::to_string(km));
+            if (instance.uav().max_sortie_km && km > *instance.uav().max_sortie_km + 1e-9)
+                problems.push_back(where(r, s) + " flies " + std::to_string(km) +
+                                   " km, beyond max_sortie_km");
+            int prev = 0;
+            for (std::size_t i = 0; i <= sortie.stops.size() && !sortie.stops.empty(); ++i) {
+                const int next = i < sortie.stops.size() ? sortie.stops[i] : 0;
+                if (!instance.leg_ok(instance.km(prev, next)))
+                    problems.push_back(where(r, s) + " has a leg beyond max_leg_km");
+                prev = next;
+            }
+            round_km += km;
+        }
+        for (int node : instance.high())
+            if (high_visits[static_cast<std::size_t>(node)] != 1)
+                problems.push_back("round " + std::to_string(r + 1) + " visits high node " +
+                                   std::to_string(node) + " " +
+                                   std::to_string(high_visits[static_cast<std::size_t>(node)]) +
+                                   " times");
+        if (!close(round.km, round_km))
+            problems.push_back("round " + std::to_string(r + 1) + " reports " +
+                               std::to_string(round.km) + " km, recomputed " +
+                               std::to_string(round_km));
+        total_km += round_km;
+    }
+    for (int node : instance.low())
+        if (low_visits[static_cast<std::size_t>(node)] != 1)
+            problems.push_back("low node " + std::to_string(node) + " is visited " +
+                               std::to_string(low_visits[static_cast<std::size_t>(node)]) +
+                               " times over all rounds");
+    if (!close(plan.total_km, total_km))
+        problems.push_back("plan reports total " + std::to_string(plan.total_km) +
+                           " km, recomputed " + std::to_string(total_km));
+    return problems;
+}
+
+std::optional<double> flight_minutes(const Instance& instance, double km) {
+    if (!instance.uav().speed_kmh) return std::nullopt;
+    return km / *instance.uav().speed_kmh * 60.0;
+}
+
+}  // namespace lookout::solver

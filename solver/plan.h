@@ -1,0 +1,42 @@
+#pragma once
+// The validated output of every solver: rounds -> sorties -> stops, with distances.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/instance.h"
+
+namespace lookout::solver {
+
+// One flight base -> stops -> base. Stops are node numbers; the base is not listed.
+struct Sortie {
+    std::vector<int> stops;
+    double km = 0;
+};
+
+struct Round {
+    std::vector<Sortie> sorties;
+    double km = 0;
+};
+
+struct Plan {
+    std::vector<Round> rounds;
+    double total_km = 0;
+};
+
+// Length of the closed flight base -> stops -> base.
+double sortie_km(const Instance& instance, const std::vector<int>& stops);
+
+// Recomputes every sortie, round and total distance of the plan in place.
+void evaluate(const Instance& instance, Plan& plan);
+
+// Every way the plan breaks the model: round count, high points once per round, low
+// points once per day, unknown or base nodes, empty sorties, leg and sortie limits,
+// distances that differ from the recomputed ones. Empty when the plan is feasible.
+std::vector<std::string> check_feasible(const Instance& instance, const Plan& plan);
+
+// Flight time in minutes for a distance, when the UAV speed is known.
+std::optional<double> flight_minutes(const Instance& instance, double km);
+
+}  // namespace lookout::solver

@@ -1,0 +1,62 @@
+#pragma once
+// The one entry point of the solver library: algorithm choice, options, result.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <stop_token>
+#include <string_view>
+#include <vector>
+
+#include "solver/plan.h"
+
+namespace lookout::solver {
+
+enum class Algorithm { ga, msga, msga_mutation, msga_crossover, memetic, exact };
+
+// JSON names: "ga", "msga", "msga-mutation", "msga-crossover", "memetic", "exact".
+std::string_view to_string(Algorithm algorithm);
+std::optional<Algorithm> parse_algorithm(std::string_view text);
+// Every algorithm, in the order benchmarks list them.
+const std::vector<Algorithm>& all_algorithms();
+
+// Reported once per generation, on the solving thread.
+struct Progress {
+    int generation = 0;     // 1-based, generations finished so far
+    int generations = 0;    // the planned number (the cap)
+    double best_km = 0;     // best total so far
+    double fraction = 0;    // 0..1, the larger of generation and time-limit progress
+};
+
+struct SolveOptions {
+    Algorithm algorithm = Algorithm::memetic;
+    std::uint64_t seed = 1;
+    // Unset: the algorithm's own default (see default_population / default_generations).
+    std::optional<int> population;
+    std::optional<int> generations;
+    // The only source of non-determinism: with it, a run may stop at a different
+    // generation on a busier machine.
+    std::optional<std::chrono::milliseconds> time_limit;
+    std::function<void(const Progress&)> on_progress;
+    std::stop_token stop;
+};
+
+int default_population(Algorithm algorithm);
+int default_generations(Algorithm algorithm);
+
+struct SolveResult {
+    Plan plan;
+    std::vector<double> best_km_per_generation;
+    int population = 0;        // as used
+    int generations = 0;       // the cap used
+    int generations_run = 0;   // how many ran before the end, a stall, the limit or a stop
+    bool stopped = false;      // the stop token ended the run early: the plan is best-so-far
+};
+
+// Runs the chosen algorithm. Same instance + options + seed (no time limit) = same plan.
+// Throws InfeasibleInstance when the algorithm cannot take the instance (exact above its
+// size limit) and std::invalid_argument for out-of-range options.
+SolveResult solve(const Instance& instance, const SolveOptions& options);
+
+}  // namespace lookout::solver

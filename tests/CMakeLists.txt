@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per layer (solver_tests, api_tests, db_tests, server_tests): a failure
+# names its layer. Sources are every .cpp in tests/<layer>/; helpers live in tests/support/.
+function(lookout_test_suite layer)
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+    if(NOT sources)
+        return()
+    endif()
+    add_executable(${layer}_tests ${sources})
+    target_link_libraries(${layer}_tests PRIVATE ${ARGN} GTest::gtest_main lookout_options)
+    target_compile_definitions(${layer}_tests PRIVATE
+        LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        LOOKOUT_BINARY="$<TARGET_FILE:lookout>")
+    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+endfunction()
+
+lookout_test_suite(solver lookout::solver)
+lookout_test_suite(api lookout::api)
+lookout_test_suite(db lookout::db)
+lookout_test_suite(server lookout::server)
+
+# solver/ must stay free of I/O and of the layers above it.
+add_test(NAME solver_has_no_io_includes
+    COMMAND ${CMAKE_COMMAND} -DSOLVER_DIR=${PROJECT_SOURCE_DIR}/solver -P ${CMAKE_CURRENT_SOURCE_DIR}/check_solver_includes.cmake)
+
+# Every shared instance solved by the CLI and checked by the independent validator;
+# skipped where ../shared is absent (a user's clone).
+add_test(NAME validate_shared_instances
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/validate_instances.sh $<TARGET_FILE:lookout> ${PROJECT_SOURCE_DIR}/../shared)
+set_tests_properties(validate_shared_instances PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
