@@ -1,0 +1,45 @@
+#pragma once
+// Random forests for property tests: planar or wgs84, any rounds, optional limits.
+
+#include <string>
+
+#include "solver/forest.h"
+#include "solver/rng.h"
+
+namespace lookout::testing {
+
+struct RandomForestSpec {
+    int high = 3;
+    int low = 6;
+    int rounds = 2;
+    solver::Crs crs = solver::Crs::planar;
+    double side_km = 20;                         // planar square side; wgs84 about the same
+    std::optional<double> max_sortie_km;         // e.g. 3 * side_km to force several sorties
+    std::optional<double> max_leg_km;
+};
+
+inline solver::Forest random_forest(const RandomForestSpec& spec, std::uint64_t seed) {
+    solver::Rng rng(seed);
+    solver::Forest forest;
+    forest.name = "random-" + std::to_string(seed);
+    forest.crs = spec.crs;
+    forest.rounds = spec.rounds;
+    forest.uav.max_sortie_km = spec.max_sortie_km;
+    forest.uav.max_leg_km = spec.max_leg_km;
+    // wgs84: a box near 48.5 N whose side is about side_km.
+    const double lon0 = 8.3, lat0 = 48.5;
+    const double deg_lat = spec.side_km / 111.2, deg_lon = spec.side_km / 73.7;
+    auto draw = [&] {
+        const double u = rng.uniform01(), v = rng.uniform01();
+        if (spec.crs == solver::Crs::wgs84) return solver::Coord{lon0 + u * deg_lon, lat0 + v * deg_lat};
+        return solver::Coord{u * spec.side_km, v * spec.side_km};
+    };
+    forest.base = spec.crs == solver::Crs::wgs84 ? solver::Coord{lon0, lat0} : solver::Coord{0, 0};
+    for (int i = 0; i < spec.high; ++i)
+        forest.points.push_back({"H" + std::to_string(i + 1), solver::Level::high, draw()});
+    for (int i = 0; i < spec.low; ++i)
+        forest.points.push_back({"L" + std::to_string(i + 1), solver::Level::low, draw()});
+    return forest;
+}
+
+}  // namespace lookout::testing
