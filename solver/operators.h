@@ -5,6 +5,7 @@
 
 #include <span>
 #include <utility>
+#include <vector>
 
 #include "solver/giant_tour.h"
 #include "solver/rng.h"
@@ -19,7 +20,22 @@ using Children = std::pair<Chromosome, Chromosome>;
 Chromosome random_chromosome(const Instance& instance, Rng& rng);
 
 // Index drawn with probability proportional to 1 / km (roulette wheel, paper Sec. 3).
+// A km of zero (an empty forest) counts as the smallest positive km.
 std::size_t roulette_select(std::span<const double> km, Rng& rng);
+
+// The same draw as roulette_select, with the weights summed once for many draws: a
+// generation draws 2 * NP parents from one population.
+class RouletteWheel {
+  public:
+    // km must not be empty; the wheel keeps no reference to it.
+    explicit RouletteWheel(std::span<const double> km);
+    // Refills the wheel for a new population without reallocating.
+    void assign(std::span<const double> km);
+    std::size_t select(Rng& rng) const;
+
+  private:
+    std::vector<double> cumulative_;
+};
 
 // Strategy 1 / the traditional GA's one-point crossover on the concatenated chromosome.
 Children cut_point_crossover(const Instance& instance, const Chromosome& a, const Chromosome& b, Rng& rng);
