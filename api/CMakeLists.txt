@@ -1,1 +1,4 @@
-# api library: see its sources
+file(GLOB LOOKOUT_API_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(lookout_api STATIC ${LOOKOUT_API_SOURCES})
+add_library(lookout::api ALIAS lookout_api)
+target_link_libraries(lookout_api PUBLIC lookout_solver nlohmann_json::nlohmann_json PRIVATE lookout_options)

@@ -27,18 +27,19 @@ bool valid_coord(Crs crs, Coord c) {
 
 void check_limit(const char* field, const std::optional<double>& value) {
     if (value && !(std::isfinite(*value) && *value > 0))
-        throw InfeasibleInstance(std::string("uav.") + field + " must be a positive number");
+        throw InfeasibleInstance(std::string("uav.") + field + " must be a positive number",
+                                 std::string("/uav/") + field);
 }
 
 }  // namespace
 
 Instance::Instance(const Forest& forest) : rounds_(forest.rounds), uav_(forest.uav) {
-    if (forest.rounds < 1) throw InfeasibleInstance("rounds must be at least 1");
+    if (forest.rounds < 1) throw InfeasibleInstance("rounds must be at least 1", "/rounds");
     check_limit("max_leg_km", uav_.max_leg_km);
     check_limit("max_sortie_km", uav_.max_sortie_km);
     check_limit("speed_kmh", uav_.speed_kmh);
     if (!valid_coord(forest.crs, forest.base))
-        throw InfeasibleInstance("base has an invalid coordinate");
+        throw InfeasibleInstance("base has an invalid coordinate", "/base");
 
     std::map<std::string, int> seen;
     const int n = static_cast<int>(forest.points.size()) + 1;
@@ -47,11 +48,12 @@ Instance::Instance(const Forest& forest) : rounds_(forest.rounds), uav_(forest.u
     is_high_.assign(static_cast<std::size_t>(n), false);
     for (int i = 1; i < n; ++i) {
         const Point& p = forest.points[static_cast<std::size_t>(i - 1)];
-        if (p.name.empty()) throw InfeasibleInstance("point " + std::to_string(i) + " has no name");
+        const std::string field = "/points/" + std::to_string(i - 1);
+        if (p.name.empty()) throw InfeasibleInstance("point " + std::to_string(i) + " has no name", field + "/name");
         if (!seen.emplace(p.name, i).second)
-            throw InfeasibleInstance("point name '" + p.name + "' is used twice");
+            throw InfeasibleInstance("point name '" + p.name + "' is used twice", field + "/name");
         if (!valid_coord(forest.crs, p.at))
-            throw InfeasibleInstance("point '" + p.name + "' has an invalid coordinate");
+            throw InfeasibleInstance("point '" + p.name + "' has an invalid coordinate", field);
         at[static_cast<std::size_t>(i)] = p.at;
         (p.level == Level::high ? high_ : low_).push_back(i);
         is_high_[static_cast<std::size_t>(i)] = p.level == Level::high;
@@ -71,15 +73,18 @@ Instance::Instance(const Forest& forest) : rounds_(forest.rounds), uav_(forest.u
     // Every point must be servable on its own: out and back within both limits.
     for (int i = 1; i < n; ++i) {
         const std::string& name = forest.points[static_cast<std::size_t>(i - 1)].name;
+        const std::string field = "/points/" + std::to_string(i - 1);
         const double out_km = km_(0, i);
         if (!leg_ok(out_km))
             throw InfeasibleInstance("point '" + name + "' is " + describe(out_km) +
                                      " km from the base, beyond uav.max_leg_km " +
-                                     describe(*uav_.max_leg_km));
+                                     describe(*uav_.max_leg_km),
+                                     field);
         if (uav_.max_sortie_km && 2 * out_km > *uav_.max_sortie_km + kLimitSlackKm)
             throw InfeasibleInstance("point '" + name + "' needs a sortie of " +
                                      describe(2 * out_km) + " km, beyond uav.max_sortie_km " +
-                                     describe(*uav_.max_sortie_km));
+                                     describe(*uav_.max_sortie_km),
+                                     field);
     }
 }
 

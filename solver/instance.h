@@ -5,6 +5,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "solver/forest.h"
@@ -15,7 +16,14 @@ namespace lookout::solver {
 // too large for the chosen algorithm. The message names the point and the limit.
 class InfeasibleInstance : public std::runtime_error {
   public:
-    using std::runtime_error::runtime_error;
+    // `field` locates the cause in the forest document ("/points/3", "/rounds",
+    // "/uav/max_sortie_km"); empty when the forest as a whole is the cause.
+    explicit InfeasibleInstance(const std::string& message, std::string field = "")
+        : std::runtime_error(message), field_(std::move(field)) {}
+    const std::string& field() const { return field_; }
+
+  private:
+    std::string field_;
 };
 
 // Node 0 is the base, node i is forest.points[i - 1].

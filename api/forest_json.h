@@ -1,0 +1,55 @@
+#pragma once
+// Forest documents (../shared/bench/FORMAT.md) <-> solver::Forest.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string_view>
+
+#include "api/json_input.h"
+#include "solver/forest.h"
+
+namespace lookout::api {
+
+// Hard limits on what a client may send; all configurable by the server.
+struct InputLimits {
+    std::size_t max_points = 5000;
+    int max_rounds = 24;
+    JsonLimits json;
+};
+
+// Parses and validates a forest document. Malformed bodies (bad JSON, wrong types,
+// unknown fields) throw ValidationError(400); forests that cannot be planned (rounds < 1,
+// an unreachable point, duplicate names, too many points) throw ValidationError(422).
+// The read-only fields the server adds (id, created_at, updated_at) are ignored, so a
+// forest read from the API can be sent back.
+solver::Forest parse_forest(std::string_view text, const InputLimits& limits = {});
+solver::Forest forest_from_json(const nlohmann::json& body, const InputLimits& limits = {});
+
+// Throws ValidationError(422) when the forest cannot be planned (solver::Instance's
+// checks plus the point and round limits), naming the field.
+void check_plannable(const solver::Forest& forest, const InputLimits& limits = {});
+
+// The forest document; `crs` decides x/y or lon/lat.
+nlohmann::json to_json(const solver::Forest& forest);
+nlohmann::json to_json(const solver::Point& point, solver::Crs crs);
+
+// One point of a forest with the given crs, e.g. the body of POST .../points.
+solver::Point parse_point(std::string_view text, solver::Crs crs, const InputLimits& limits = {});
+
+// PATCH bodies: only the fields present change. `uav` replaces the limits as a whole.
+struct ForestPatch {
+    std::optional<std::string> name;
+    std::optional<int> rounds;
+    std::optional<solver::UavLimits> uav;
+};
+ForestPatch parse_forest_patch(std::string_view text, const InputLimits& limits = {});
+
+struct PointPatch {
+    std::optional<std::string> name;
+    std::optional<solver::Level> level;
+    std::optional<double> x;  // x or lon
+    std::optional<double> y;  // y or lat
+};
+PointPatch parse_point_patch(std::string_view text, solver::Crs crs, const InputLimits& limits = {});
+
+}  // namespace lookout::api

@@ -1,0 +1,58 @@
+#pragma once
+// Plan requests and plan documents (../shared/bench/FORMAT.md) <-> solver types.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "api/forest_json.h"
+#include "solver/solve.h"
+
+namespace lookout::api {
+
+// Caps on what a plan request may ask for; configurable by the server.
+struct PlanLimits {
+    int max_population = 1000;
+    int max_generations = 100000;
+    double max_time_limit_s = 600;
+    JsonLimits json;
+};
+
+// The body of POST /v1/forests/{id}/plans: every field optional.
+struct PlanRequest {
+    solver::Algorithm algorithm = solver::Algorithm::memetic;
+    std::uint64_t seed = 1;
+    std::optional<int> population;
+    std::optional<int> generations;
+    std::optional<double> time_limit_s;
+    bool operator==(const PlanRequest&) const = default;
+};
+
+// An empty body means all defaults. Throws ValidationError: 400 for malformed bodies and
+// unknown fields, 422 for values beyond the caps.
+PlanRequest parse_plan_request(std::string_view text, const PlanLimits& limits = {});
+PlanRequest plan_request_from_json(const nlohmann::json& body, const PlanLimits& limits = {});
+nlohmann::json to_json(const PlanRequest& request);
+
+// Solver options for a request (no callback, no stop token yet).
+solver::SolveOptions to_solve_options(const PlanRequest& request);
+
+// The plan document: total_km, flight_minutes (with a known speed) and rounds[] with
+// round, distance_km, sorties (lists of point names) and sortie_km.
+nlohmann::json plan_to_json(const solver::Forest& forest, const solver::Plan& plan);
+
+// A plan document read back against its forest (names -> nodes), distances recomputed.
+// Throws ValidationError(422) naming an unknown point.
+solver::Plan plan_from_json(const nlohmann::json& document, const solver::Forest& forest);
+
+// What `lookout solve` prints: the plan document plus forest, algorithm, seed, the
+// options used, seconds, and with `convergence` the best km per generation.
+nlohmann::json solve_document(const solver::Forest& forest,
+                              const PlanRequest& request,
+                              const solver::SolveResult& result,
+                              double seconds,
+                              bool convergence);
+
+}  // namespace lookout::api

@@ -1,0 +1,42 @@
+// lookout: the forest patrol planner. Subcommands: serve | solve | bench.
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "server/bench_command.h"
+#include "server/serve_command.h"
+#include "server/solve_command.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: lookout serve [--host H] [--port P] [--db FILE] [--workers N] ...\n"
+    "       lookout solve FOREST.json [--algorithm A] [--seed N] [--time-limit S] ...\n"
+    "       lookout bench FILES_OR_DIR... [--runs N] [--algorithms LIST] [--json OUT] ...\n"
+    "Each subcommand takes --help.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        std::cerr << kUsage;
+        return 2;
+    }
+    const std::string command = argv[1];
+    const std::vector<std::string> args(argv + 2, argv + argc);
+    try {
+        if (command == "solve") return lookout::server::run_solve_command(args, std::cout, std::cerr);
+        if (command == "bench") return lookout::server::run_bench_command(args, std::cout, std::cerr);
+        if (command == "serve") return lookout::server::run_serve_command(args);
+    } catch (const std::exception& e) {
+        std::cerr << "lookout " << command << ": " << e.what() << "\n";
+        return 1;
+    }
+    if (command == "--help" || command == "help") {
+        std::cout << kUsage;
+        return 0;
+    }
+    std::cerr << "lookout: unknown command '" << command << "'\n" << kUsage;
+    return 2;
+}
