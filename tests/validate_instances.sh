@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Solves every shared instance with `lookout solve` (default memetic, plus exact where it
+# fits) and checks each plan with the independent validator. Exit 77 (ctest: skipped)
+# where ../shared is absent, as in a user's clone.
+set -uo pipefail
+lookout=$1
+shared=$2
+validator=$shared/tools/validate_solution.py
+if [ ! -f "$validator" ] || [ ! -d "$shared/bench/instances" ]; then
+    echo "no $validator: skipped"
+    exit 77
+fi
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+failures=0
+check() {  # forest algorithm [extra solve args]
+    local forest=$1 algorithm=$2 name
+    shift 2
+    name=$(basename "$forest" .json)
+    if ! "$lookout" solve "$forest" --algorithm "$algorithm" "$@" >"$out/$name.$algorithm.json"; then
+        echo "FAIL $name $algorithm: lookout solve failed"
+        failures=$((failures + 1))
+    elif ! line=$(python3 "$validator" "$forest" "$out/$name.$algorithm.json"); then
+        echo "FAIL $name $algorithm: $line"
+        failures=$((failures + 1))
+    else
+        echo "$name $algorithm: $line"
+    fi
+}
+for forest in "$shared"/bench/instances/*.json; do
+    case "$(basename "$forest")" in
+        scale*) check "$forest" memetic --time-limit 2 ;;
+        *) check "$forest" memetic ;;
+    esac
+    case "$(basename "$forest")" in
+        case1-*) check "$forest" exact ;;
+    esac
+    case "$(basename "$forest")" in
+        scale1000*) ;;
+        *) check "$forest" msga --generations 200 ;;
+    esac
+done
+echo "$failures failure(s)"
+[ "$failures" -eq 0 ]
