@@ -1,0 +1,185 @@
+#include "solver/exact.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "solver/split.h"
+#include "tests/support/random_forest.h"
+
+namespace lookout::solver {
+namespace {
+
+using testing::random_forest;
+using testing::RandomForestSpec;
+
+// Cheapest flights through exactly `nodes`: every order, each cut optimally.
+double brute_round_km(const Instance& instance, std::vector<int> nodes) {
+    if (nodes.empty()) return 0;
+    std::sort(nodes.begin(), nodes.end());
+    double best = 1e300;
+    do {
+        best = std::min(best, split_km(instance, nodes));
+    } while (std::next_permutation(nodes.begin(), nodes.end()));
+    return best;
+}
+
+// Every assignment of the low points to rounds.
+double brute_force_km(const Instance& instance) {
+    const auto low = instance.low();
+    const int rounds = instance.rounds();
+    std::map<std::vector<int>, double> memo;
+    double best = 1e300;
+    std::vector<int> round_of(low.size(), 0);
+    while (true) {
+        double total = 0;
+        for (int r = 0; r < rounds; ++r) {
+            std::vector<int> nodes(instance.high().begin(), instance.high().end());
+            for (std::size_t i = 0; i < low.size(); ++i)
+                if (round_of[i] == r) nodes.push_back(low[i]);
+            std::sort(nodes.begin(), nodes.end());
+            auto it = memo.find(nodes);
+            if (it == memo.end()) it = memo.emplace(nodes, brute_round_km(instance, nodes)).first;
+            total += it->second;
+        }
+        best = std::min(best, total);
+        std::size_t i = 0;
+        while (i < round_of.size() && ++round_of[i] == rounds) round_of[i++] = 0;
+        if (i == round_of.size()) break;
+    }
+    return best;
+}
+
+struct TinyCase {
+    int high, low, rounds;
+    Crs crs;
+    bool sortie_limit;
+};
+
+double farthest_from_base_km(const Forest& forest) {
+    const Instance instance(forest);
+    double far_km = 0;
+    for (int i = 1; i < instance.node_count(); ++i) far_km = std::max(far_km, instance.km(0, i));
+    return far_km;
+}
+
+// A sortie limit just above the longest out-and-back flight: every point stays
+// reachable and most rounds need several sorties.
+Forest with_tight_sortie_limit(Forest forest) {
+    forest.uav.max_sortie_km = 2.2 * farthest_from_base_km(forest);
+    return forest;
+}
+
+int sortie_count(const Plan& plan) {
+    int count = 0;
+    for (const Round& round : plan.rounds) count += static_cast<int>(round.sorties.size());
+    return count;
+}
+
+class ExactVsBruteForce : public ::testing::TestWithParam<TinyCase> {};
+
+TEST_P(ExactVsBruteForce, FindsTheOptimum) {
+    const TinyCase& c = GetParam();
+    int extra_sorties = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        RandomForestSpec spec;
+        spec.high = c.high;
+        spec.low = c.low;
+        spec.rounds = c.rounds;
+        spec.crs = c.crs;
+        Forest forest = random_forest(spec, seed);
+        if (c.sortie_limit) forest = with_tight_sortie_limit(forest);
+        const Instance instance(forest);
+        SolveOptions options;
+        options.algorithm = Algorithm::exact;
+        const SolveResult result = run_exact(instance, options);
+        EXPECT_NEAR(result.plan.total_km, brute_force_km(instance), 1e-9) << "seed " << seed;
+        EXPECT_TRUE(check_feasible(instance, result.plan).empty()) << "seed " << seed;
+        ASSERT_EQ(result.best_km_per_generation.size(), 1U);
+        EXPECT_DOUBLE_EQ(result.best_km_per_generation[0], result.plan.total_km);
+        extra_sorties += sortie_count(result.plan) - c.rounds;
+    }
+    if (c.sortie_limit) {
+        EXPECT_GT(extra_sorties, 0) << "the limit never split a round";
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    TinyForests, ExactVsBruteForce,
+    ::testing::Values(TinyCase{3, 4, 1, Crs::planar, false}, TinyCase{2, 5, 2, Crs::planar, false},
+                      TinyCase{2, 4, 3, Crs::planar, false}, TinyCase{0, 6, 2, Crs::planar, false},
+                      TinyCase{3, 4, 2, Crs::wgs84, false}, TinyCase{3, 3, 1, Crs::planar, true},
+                      TinyCase{2, 5, 2, Crs::planar, true}, TinyCase{2, 4, 3, Crs::wgs84, true},
+                      TinyCase{4, 3, 2, Crs::wgs84, true}, TinyCase{1, 3, 5, Crs::planar, true}));
+
+TEST(Exact, ForbiddenLegsSplitTheRound) {
+    RandomForestSpec spec;
+    spec.high = 3;
+    spec.low = 4;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        // Every point reachable from the base, but some legs between points too long.
+        Forest forest = random_forest(spec, seed);
+        forest.uav.max_leg_km = farthest_from_base_km(forest) + 1e-6;
+        const Instance instance(forest);
+        const SolveResult result = run_exact(instance, SolveOptions{});
+        EXPECT_NEAR(result.plan.total_km, brute_force_km(instance), 1e-9);
+        EXPECT_TRUE(check_feasible(instance, result.plan).empty());
+    }
+}
+
+TEST(Exact, EmptyRoundsWhenNoHighPoints) {
+    RandomForestSpec spec;
+    spec.high = 0;
+    spec.low = 2;
+    spec.rounds = 3;
+    const Instance instance(random_forest(spec, 7));
+    const SolveResult result = run_exact(instance, SolveOptions{});
+    EXPECT_EQ(result.plan.rounds.size(), 3U);
+    EXPECT_NEAR(result.plan.total_km, brute_force_km(instance), 1e-9);
+    EXPECT_TRUE(check_feasible(instance, result.plan).empty());
+}
+
+TEST(Exact, RefusesOversizeForestsClearly) {
+    RandomForestSpec spec;
+    spec.high = 5;
+    spec.low = kExactMaxPoints - 4;
+    const Instance instance(random_forest(spec, 1));
+    try {
+        require_exact_size(instance);
+        FAIL() << "no exception";
+    } catch (const InfeasibleInstance& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find(std::to_string(kExactMaxPoints + 1) + " points"), std::string::npos) << message;
+        EXPECT_NE(message.find("at most " + std::to_string(kExactMaxPoints)), std::string::npos) << message;
+    }
+    SolveOptions options;
+    options.algorithm = Algorithm::exact;
+    EXPECT_THROW(solve(instance, options), InfeasibleInstance);
+}
+
+TEST(Exact, LowerLimitWithSortieLimit) {
+    RandomForestSpec spec;
+    spec.high = 4;
+    spec.low = kExactMaxPointsWithSorties - 3;
+    const Instance instance(with_tight_sortie_limit(random_forest(spec, 1)));
+    EXPECT_THROW(require_exact_size(instance), InfeasibleInstance);
+}
+
+TEST(Exact, ReportsProgressOnce) {
+    RandomForestSpec spec;
+    const Instance instance(random_forest(spec, 3));
+    SolveOptions options;
+    int calls = 0;
+    options.on_progress = [&](const Progress& progress) {
+        ++calls;
+        EXPECT_DOUBLE_EQ(progress.fraction, 1.0);
+    };
+    run_exact(instance, options);
+    EXPECT_EQ(calls, 1);
+}
+
+}  // namespace
+}  // namespace lookout::solver
