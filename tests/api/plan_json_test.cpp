@@ -1,0 +1,64 @@
+#include "api/plan_json.h"
+
+#include <gtest/gtest.h>
+
+#include "solver/giant_tour.h"
+
+namespace lookout::api {
+namespace {
+
+int status_of(const std::string& body) {
+    try {
+        parse_plan_request(body);
+    } catch (const ValidationError& e) {
+        return e.status();
+    }
+    return 0;
+}
+
+TEST(PlanJson, RequestDefaultsAndFields) {
+    EXPECT_EQ(parse_plan_request(""), PlanRequest{});
+    EXPECT_EQ(parse_plan_request("{}"), PlanRequest{});
+    const PlanRequest request =
+        parse_plan_request(R"({"algorithm": "msga", "seed": 7, "population": 20, "generations": 100, "time_limit_s": 1.5})");
+    EXPECT_EQ(request.algorithm, solver::Algorithm::msga);
+    EXPECT_EQ(request.seed, 7u);
+    EXPECT_EQ(request.population, 20);
+    EXPECT_EQ(request.time_limit_s, 1.5);
+    EXPECT_EQ(to_solve_options(request).time_limit, std::chrono::milliseconds(1500));
+    EXPECT_EQ(plan_request_from_json(to_json(request)), request);
+}
+
+TEST(PlanJson, RequestErrors) {
+    EXPECT_EQ(status_of(R"({"algorithm": "fast"})"), 400);
+    EXPECT_EQ(status_of(R"({"seed": -1})"), 400);
+    EXPECT_EQ(status_of(R"({"seed": "1"})"), 400);
+    EXPECT_EQ(status_of(R"({"speed": 1})"), 400);
+    EXPECT_EQ(status_of(R"({"population": 1})"), 422);
+    EXPECT_EQ(status_of(R"({"generations": 100000000})"), 422);
+    EXPECT_EQ(status_of(R"({"time_limit_s": 0})"), 422);
+    EXPECT_EQ(status_of(R"({"time_limit_s": 100000})"), 422);
+}
+
+TEST(PlanJson, DocumentRoundTripsThroughNames) {
+    solver::Forest forest;
+    forest.name = "f";
+    forest.uav.speed_kmh = 60;
+    forest.points = {{"H1", solver::Level::high, {3, 4}}, {"L1", solver::Level::low, {0, 4}}};
+    const solver::Instance instance(forest);
+    const solver::Plan plan = solver::decode(instance, {{1, 2}, {1}});
+    const auto document = plan_to_json(forest, plan);
+    EXPECT_EQ(document["rounds"][0]["sorties"][0], json({"H1", "L1"}));
+    EXPECT_DOUBLE_EQ(document["rounds"][1]["distance_km"].get<double>(), 10.0);
+    EXPECT_DOUBLE_EQ(document["total_km"].get<double>(), 22.0);
+    EXPECT_DOUBLE_EQ(document["flight_minutes"].get<double>(), 22.0);
+    const solver::Plan back = plan_from_json(document, forest);
+    EXPECT_EQ(solver::orders_of(back), solver::orders_of(plan));
+    EXPECT_DOUBLE_EQ(back.total_km, plan.total_km);
+    auto bad = document;
+    bad["rounds"][0]["sorties"][0][0] = "Nowhere";
+    EXPECT_THROW(plan_from_json(bad, forest), ValidationError);
+}
+
+}  // namespace
+}  // namespace lookout::api
