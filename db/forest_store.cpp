@@ -1,0 +1,230 @@
+#include "db/forest_store.h"
+
+#include <string>
+
+namespace lookout::db {
+namespace {
+
+solver::Crs crs_from(const std::string& text) { return solver::parse_crs(text).value_or(solver::Crs::planar); }
+
+solver::Level level_from(const std::string& text) {
+    return solver::parse_level(text).value_or(solver::Level::low);
+}
+
+Statement& bind_point(Statement& statement, int first, const solver::Point& point) {
+    return statement.bind(first, point.name)
+        .bind(first + 1, solver::to_string(point.level))
+        .bind(first + 2, point.at.x)
+        .bind(first + 3, point.at.y);
+}
+
+}  // namespace
+
+ForestId ForestStore::create(const solver::Forest& forest) {
+    Transaction transaction(connection_);
+    Statement insert(connection_,
+                     "INSERT INTO forests (name, crs, base_x, base_y, rounds, max_leg_km, max_sortie_km, speed_kmh, "
+                     "created_at, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
+                     "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+    insert.bind(1, forest.name)
+        .bind(2, solver::to_string(forest.crs))
+        .bind(3, forest.base.x)
+        .bind(4, forest.base.y)
+        .bind(5, forest.rounds)
+        .bind(6, forest.uav.max_leg_km)
+        .bind(7, forest.uav.max_sortie_km)
+        .bind(8, forest.uav.speed_kmh);
+    insert.run();
+    const auto id = ForestId{connection_.last_insert_rowid()};
+
+    Statement point_insert(connection_, "INSERT INTO points (forest_id, name, level, x, y) VALUES (?, ?, ?, ?, ?)");
+    for (std::size_t i = 0; i < forest.points.size(); ++i) {
+        point_insert.reset();
+        point_insert.bind(1, raw(id));
+        bind_point(point_insert, 2, forest.points[i]);
+        try {
+            point_insert.run();
+        } catch (const Conflict&) {
+            throw Conflict("duplicate point name '" + forest.points[i].name + "'",
+                           "/points/" + std::to_string(i) + "/name");
+        }
+    }
+    transaction.commit();
+    return id;
+}
+
+bool ForestStore::exists(ForestId id) {
+    Statement query(connection_, "SELECT 1 FROM forests WHERE id = ?");
+    query.bind(1, raw(id));
+    return query.step();
+}
+
+void ForestStore::require_forest(ForestId id) {
+    if (!exists(id)) throw NotFound("forest " + std::to_string(raw(id)));
+}
+
+StoredForest ForestStore::get(ForestId id) {
+    Statement query(connection_,
+                    "SELECT name, crs, base_x, base_y, rounds, max_leg_km, max_sortie_km, speed_kmh, created_at, "
+                    "updated_at FROM forests WHERE id = ?");
+    query.bind(1, raw(id));
+    if (!query.step()) throw NotFound("forest " + std::to_string(raw(id)));
+    StoredForest stored;
+    stored.id = id;
+    auto& forest = stored.forest;
+    forest.name = query.column_text(0);
+    forest.crs = crs_from(query.column_text(1));
+    forest.base = {query.column_double(2), query.column_double(3)};
+    forest.rounds = query.column_int(4);
+    forest.uav.max_leg_km = query.column_optional_double(5);
+    forest.uav.max_sortie_km = query.column_optional_double(6);
+    forest.uav.speed_kmh = query.column_optional_double(7);
+    stored.created_at = query.column_text(8);
+    stored.updated_at = query.column_text(9);
+
+    for (auto& point : list_points(id)) {
+        stored.point_ids.push_back(point.id);
+        forest.points.push_back(std::move(point.point));
+    }
+    return stored;
+}
+
+Page<ForestSummary> ForestStore::list(int limit, std::optional<std::int64_t> cursor) {
+    // One row more than asked tells whether another page follows.
+    Statement query(connection_,
+                    "SELECT f.id, f.name, f.crs, f.rounds, f.created_at, f.updated_at, "
+                    "(SELECT count(*) FROM points p WHERE p.forest_id = f.id) "
+                    "FROM forests f WHERE f.id > ? ORDER BY f.id LIMIT ?");
+    query.bind(1, cursor.value_or(0)).bind(2, limit + 1);
+    Page<ForestSummary> page;
+    while (query.step()) {
+        if (static_cast<int>(page.items.size()) == limit) {
+            page.next_cursor = raw(page.items.back().id);
+            break;
+        }
+        ForestSummary row;
+        row.id = ForestId{query.column_int64(0)};
+        row.name = query.column_text(1);
+        row.crs = crs_from(query.column_text(2));
+        row.rounds = query.column_int(3);
+        row.created_at = query.column_text(4);
+        row.updated_at = query.column_text(5);
+        row.point_count = query.column_int(6);
+        page.items.push_back(std::move(row));
+    }
+    return page;
+}
+
+void ForestStore::touch(ForestId id) {
+    Statement update(connection_, "UPDATE forests SET updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
+    update.bind(1, raw(id));
+    update.run();
+    if (connection_.changes() != 1) throw NotFound("forest " + std::to_string(raw(id)));
+}
+
+void ForestStore::patch(ForestId id, const ForestPatch& patch) {
+    Transaction transaction(connection_);
+    touch(id);
+    if (patch.name) {
+        Statement update(connection_, "UPDATE forests SET name = ? WHERE id = ?");
+        update.bind(1, *patch.name).bind(2, raw(id)).run();
+    }
+    if (patch.rounds) {
+        Statement update(connection_, "UPDATE forests SET rounds = ? WHERE id = ?");
+        update.bind(1, *patch.rounds).bind(2, raw(id)).run();
+    }
+    if (patch.uav) {
+        Statement update(connection_,
+                         "UPDATE forests SET max_leg_km = ?, max_sortie_km = ?, speed_kmh = ? WHERE id = ?");
+        update.bind(1, patch.uav->max_leg_km)
+            .bind(2, patch.uav->max_sortie_km)
+            .bind(3, patch.uav->speed_kmh)
+            .bind(4, raw(id))
+            .run();
+    }
+    transaction.commit();
+}
+
+void ForestStore::remove(ForestId id) {
+    Transaction transaction(connection_);
+    require_forest(id);
+    Statement active(connection_,
+                     "SELECT id FROM plans WHERE forest_id = ? AND status IN ('queued', 'running') ORDER BY id LIMIT 1");
+    active.bind(1, raw(id));
+    if (active.step())
+        throw Conflict("forest " + std::to_string(raw(id)) + " has plan " + std::to_string(active.column_int64(0)) +
+                       " queued or running; cancel it or wait for it to finish");
+    Statement remove(connection_, "DELETE FROM forests WHERE id = ?");
+    remove.bind(1, raw(id)).run();
+    transaction.commit();
+}
+
+PointId ForestStore::add_point(ForestId forest, const solver::Point& point) {
+    Transaction transaction(connection_);
+    touch(forest);
+    Statement insert(connection_, "INSERT INTO points (forest_id, name, level, x, y) VALUES (?, ?, ?, ?, ?)");
+    insert.bind(1, raw(forest));
+    bind_point(insert, 2, point);
+    try {
+        insert.run();
+    } catch (const Conflict&) {
+        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a point named '" + point.name + "'",
+                       "/name");
+    }
+    const auto id = PointId{connection_.last_insert_rowid()};
+    transaction.commit();
+    return id;
+}
+
+StoredPoint ForestStore::get_point(ForestId forest, PointId point) {
+    Statement query(connection_, "SELECT name, level, x, y FROM points WHERE forest_id = ? AND id = ?");
+    query.bind(1, raw(forest)).bind(2, raw(point));
+    if (!query.step()) {
+        require_forest(forest);
+        throw NotFound("point " + std::to_string(raw(point)) + " of forest " + std::to_string(raw(forest)));
+    }
+    return {point, forest,
+            solver::Point{query.column_text(0), level_from(query.column_text(1)),
+                          solver::Coord{query.column_double(2), query.column_double(3)}}};
+}
+
+std::vector<StoredPoint> ForestStore::list_points(ForestId forest) {
+    Statement query(connection_, "SELECT id, name, level, x, y FROM points WHERE forest_id = ? ORDER BY id");
+    query.bind(1, raw(forest));
+    std::vector<StoredPoint> points;
+    while (query.step())
+        points.push_back({PointId{query.column_int64(0)}, forest,
+                          solver::Point{query.column_text(1), level_from(query.column_text(2)),
+                                        solver::Coord{query.column_double(3), query.column_double(4)}}});
+    if (points.empty()) require_forest(forest);
+    return points;
+}
+
+void ForestStore::update_point(ForestId forest, PointId point, const solver::Point& value) {
+    Transaction transaction(connection_);
+    touch(forest);
+    Statement update(connection_, "UPDATE points SET name = ?, level = ?, x = ?, y = ? WHERE forest_id = ? AND id = ?");
+    bind_point(update, 1, value);
+    update.bind(5, raw(forest)).bind(6, raw(point));
+    try {
+        update.run();
+    } catch (const Conflict&) {
+        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a point named '" + value.name + "'",
+                       "/name");
+    }
+    if (connection_.changes() != 1)
+        throw NotFound("point " + std::to_string(raw(point)) + " of forest " + std::to_string(raw(forest)));
+    transaction.commit();
+}
+
+void ForestStore::remove_point(ForestId forest, PointId point) {
+    Transaction transaction(connection_);
+    touch(forest);
+    Statement remove(connection_, "DELETE FROM points WHERE forest_id = ? AND id = ?");
+    remove.bind(1, raw(forest)).bind(2, raw(point)).run();
+    if (connection_.changes() != 1)
+        throw NotFound("point " + std::to_string(raw(point)) + " of forest " + std::to_string(raw(forest)));
+    transaction.commit();
+}
+
+}  // namespace lookout::db

@@ -1,0 +1,88 @@
+#pragma once
+// Forests and their points: the only place that reads or writes those tables.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/ids.h"
+#include "db/sqlite.h"
+#include "solver/forest.h"
+
+namespace lookout::db {
+
+// One page of a keyset-paginated list: next_cursor is the id to pass as cursor for the
+// following page, absent on the last one.
+template <class T>
+struct Page {
+    std::vector<T> items;
+    std::optional<std::int64_t> next_cursor;
+};
+
+struct StoredPoint {
+    PointId id{};
+    ForestId forest_id{};
+    solver::Point point;
+};
+
+// A forest as stored: point_ids[i] is the id of forest.points[i] (points in id order).
+struct StoredForest {
+    ForestId id{};
+    solver::Forest forest;
+    std::vector<PointId> point_ids;
+    std::string created_at;  // ISO-8601 UTC
+    std::string updated_at;
+};
+
+// A list row: the forest without its points.
+struct ForestSummary {
+    ForestId id{};
+    std::string name;
+    solver::Crs crs = solver::Crs::planar;
+    int rounds = 0;
+    int point_count = 0;
+    std::string created_at;
+    std::string updated_at;
+};
+
+// Fields a PATCH may change; absent ones stay. uav replaces the whole limits value.
+struct ForestPatch {
+    std::optional<std::string> name;
+    std::optional<int> rounds;
+    std::optional<solver::UavLimits> uav;
+};
+
+// Reads and writes through one Connection (so one thread). Each write runs in its own
+// Transaction, which nests as a savepoint inside the caller's when there is one.
+// Unknown ids throw NotFound, duplicate point names Conflict (pointer set).
+class ForestStore {
+  public:
+    explicit ForestStore(Connection& connection) : connection_(connection) {}
+
+    // Stores the forest with all its points at once.
+    ForestId create(const solver::Forest& forest);
+    StoredForest get(ForestId id);
+    bool exists(ForestId id);
+    // Forests in id order, after cursor (an id), at most limit of them.
+    Page<ForestSummary> list(int limit, std::optional<std::int64_t> cursor);
+    void patch(ForestId id, const ForestPatch& patch);
+    // Deletes the forest, its points and its finished plans. Conflict while one of its
+    // plans is queued or running.
+    void remove(ForestId id);
+
+    PointId add_point(ForestId forest, const solver::Point& point);
+    StoredPoint get_point(ForestId forest, PointId point);
+    std::vector<StoredPoint> list_points(ForestId forest);
+    // Replaces name, level and coordinates of the point.
+    void update_point(ForestId forest, PointId point, const solver::Point& value);
+    void remove_point(ForestId forest, PointId point);
+
+  private:
+    void touch(ForestId id);
+    void require_forest(ForestId id);
+
+    Connection& connection_;
+};
+
+}  // namespace lookout::db

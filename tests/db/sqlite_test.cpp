@@ -1,0 +1,170 @@
+#include "db/sqlite.h"
+
+#include <gtest/gtest.h>
+
+#include "db/migrations.h"
+#include "tests/support/temp_dir.h"
+
+namespace lookout::db {
+namespace {
+
+int count_rows(Connection& connection, const char* table) {
+    Statement query(connection, std::string("SELECT count(*) FROM ") + table);
+    query.step();
+    return query.column_int(0);
+}
+
+int user_version(Connection& connection) {
+    Statement query(connection, "PRAGMA user_version");
+    query.step();
+    return query.column_int(0);
+}
+
+TEST(Connection, SetsWalForeignKeysAndFullSync) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    Statement journal(connection, "PRAGMA journal_mode");
+    ASSERT_TRUE(journal.step());
+    EXPECT_EQ(journal.column_text(0), "wal");
+    Statement keys(connection, "PRAGMA foreign_keys");
+    ASSERT_TRUE(keys.step());
+    EXPECT_EQ(keys.column_int(0), 1);
+    Statement sync(connection, "PRAGMA synchronous");
+    ASSERT_TRUE(sync.step());
+    EXPECT_EQ(sync.column_int(0), 2);  // FULL
+}
+
+TEST(Connection, OpenFailureThrowsError) {
+    EXPECT_THROW(Connection("/nonexistent-dir/for/sure/x.db"), Error);
+}
+
+TEST(Statement, BadSqlThrowsError) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    EXPECT_THROW(Statement(connection, "SELEC nonsense"), Error);
+}
+
+TEST(Transaction, RollsBackInDestructor) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.exec("CREATE TABLE t (v INTEGER)");
+    {
+        Transaction transaction(connection);
+        Statement(connection, "INSERT INTO t VALUES (?)").bind(1, 1).run();
+    }
+    EXPECT_EQ(count_rows(connection, "t"), 0);
+    EXPECT_TRUE(connection.autocommit());
+}
+
+TEST(Transaction, RollsBackWhenAnExceptionLeavesTheScope) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.exec("CREATE TABLE t (v INTEGER UNIQUE)");
+    try {
+        Transaction transaction(connection);
+        Statement insert(connection, "INSERT INTO t VALUES (?)");
+        insert.bind(1, 1).run();
+        insert.reset();
+        insert.bind(1, 1).run();  // duplicate
+        transaction.commit();
+        FAIL() << "expected a Conflict";
+    } catch (const Conflict&) {
+    }
+    EXPECT_EQ(count_rows(connection, "t"), 0);
+}
+
+TEST(Transaction, CommitKeepsRows) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.exec("CREATE TABLE t (v INTEGER)");
+    {
+        Transaction transaction(connection);
+        Statement(connection, "INSERT INTO t VALUES (?)").bind(1, 1).run();
+        transaction.commit();
+    }
+    Connection other(dir.file("x.db"));
+    EXPECT_EQ(count_rows(other, "t"), 1);
+}
+
+TEST(Transaction, NestedRollsBackOnlyItsOwnPart) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.exec("CREATE TABLE t (v INTEGER)");
+    {
+        Transaction outer(connection);
+        Statement(connection, "INSERT INTO t VALUES (1)").run();
+        {
+            Transaction inner(connection);
+            Statement(connection, "INSERT INTO t VALUES (2)").run();
+        }
+        EXPECT_FALSE(connection.autocommit());
+        outer.commit();
+    }
+    EXPECT_EQ(count_rows(connection, "t"), 1);
+}
+
+TEST(Transaction, ImmediateExcludesASecondWriter) {
+    testing::TempDir dir;
+    Connection first(dir.file("x.db"));
+    first.exec("CREATE TABLE t (v INTEGER)");
+    Connection second(dir.file("x.db"), ConnectionOptions{.busy_timeout_ms = 50});
+    Transaction holding(first);
+    try {
+        Transaction blocked(second);
+        FAIL() << "second BEGIN IMMEDIATE should be busy";
+    } catch (const Error& error) {
+        EXPECT_TRUE(error.is_busy());
+    }
+}
+
+TEST(Statement, OptionalAndTextRoundTrip) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.exec("CREATE TABLE t (a TEXT, b REAL, c INTEGER)");
+    Statement insert(connection, "INSERT INTO t VALUES (?, ?, ?)");
+    insert.bind(1, std::string_view("h\xc3\xa9llo")).bind(2, std::optional<double>{}).bind(3, std::int64_t{1} << 40);
+    insert.run();
+    Statement query(connection, "SELECT a, b, c FROM t");
+    ASSERT_TRUE(query.step());
+    EXPECT_EQ(query.column_text(0), "h\xc3\xa9llo");
+    EXPECT_FALSE(query.column_optional_double(1));
+    EXPECT_EQ(query.column_int64(2), std::int64_t{1} << 40);
+    EXPECT_FALSE(query.step());
+}
+
+TEST(Migrations, BringTheFileToTheLatestVersion) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    EXPECT_EQ(user_version(connection), 0);
+    migrate(connection);
+    EXPECT_EQ(user_version(connection), schema_version());
+    EXPECT_EQ(count_rows(connection, "forests"), 0);
+    EXPECT_EQ(count_rows(connection, "plans"), 0);
+}
+
+TEST(Migrations, AreIdempotent) {
+    testing::TempDir dir;
+    {
+        Connection connection(dir.file("x.db"));
+        migrate(connection);
+        Statement(connection,
+                  "INSERT INTO forests (name, crs, base_x, base_y, rounds, created_at, updated_at) "
+                  "VALUES ('f', 'planar', 0, 0, 2, 'now', 'now')")
+            .run();
+        migrate(connection);
+    }
+    Connection reopened(dir.file("x.db"));
+    migrate(reopened);
+    EXPECT_EQ(user_version(reopened), schema_version());
+    EXPECT_EQ(count_rows(reopened, "forests"), 1);
+}
+
+TEST(Migrations, RefuseANewerFile) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.exec(("PRAGMA user_version = " + std::to_string(schema_version() + 1)).c_str());
+    EXPECT_THROW(migrate(connection), Error);
+}
+
+}  // namespace
+}  // namespace lookout::db
