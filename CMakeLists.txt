@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(LOOKOUT_WERROR "Treat warnings as errors" OFF)
 option(LOOKOUT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(LOOKOUT_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(LOOKOUT_FUZZ "Build the libFuzzer target (clang only)" OFF)
 option(LOOKOUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # Shared compile settings: every target links this PRIVATE.
@@ -21,6 +22,10 @@ endif()
 if(LOOKOUT_SANITIZE)
     target_compile_options(lookout_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(lookout_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(LOOKOUT_FUZZ)
+    # Coverage instrumentation for the libraries the fuzz target links.
+    target_compile_options(lookout_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 target_include_directories(lookout_options INTERFACE ${PROJECT_SOURCE_DIR})
 

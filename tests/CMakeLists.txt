@@ -30,3 +30,7 @@ add_test(NAME solver_has_no_io_includes
 add_test(NAME validate_shared_instances
     COMMAND ${PROJECT_SOURCE_DIR}/tests/validate_instances.sh $<TARGET_FILE:lookout> ${PROJECT_SOURCE_DIR}/../shared)
 set_tests_properties(validate_shared_instances PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+if(LOOKOUT_FUZZ)
+    add_subdirectory(fuzz)
+endif()
