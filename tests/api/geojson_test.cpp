@@ -1,0 +1,211 @@
+#include "api/geojson.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/api/view_fixtures.h"
+
+namespace lookout::api {
+namespace {
+
+using testing::load_forest;
+using testing::simple_plan;
+
+// The errors a ValidationError carries, with its status; fails the test if none is thrown.
+struct Thrown {
+    int status = 0;
+    std::vector<FieldError> errors;
+    bool has(const std::string& pointer) const {
+        for (const auto& e : errors)
+            if (e.pointer == pointer) return true;
+        return false;
+    }
+};
+Thrown errors_of(const std::string& body) {
+    try {
+        parse_forest_geojson(body);
+    } catch (const ValidationError& e) {
+        return {e.status(), e.errors()};
+    }
+    ADD_FAILURE() << "no ValidationError for " << body;
+    return {};
+}
+
+std::string base_feature(const char* coordinates = "[8.3, 48.5]") {
+    return std::string(R"({"type":"Feature","geometry":{"type":"Point","coordinates":)") + coordinates +
+           R"(},"properties":{"role":"base"}})";
+}
+std::string point_feature(const char* name, const char* level, const char* coordinates) {
+    return std::string(R"({"type":"Feature","geometry":{"type":"Point","coordinates":)") + coordinates +
+           R"(},"properties":{"name":")" + name + R"(","level":")" + level + R"("}})";
+}
+std::string collection(const std::string& features, const std::string& members = "") {
+    return R"({"type":"FeatureCollection",)" + members + R"("features":[)" + features + "]}";
+}
+
+TEST(GeoJson, ForestRoundTripsForPlanarAndWgs84) {
+    for (const char* path : {"bench/instances/case3-s01.json", "bench/instances/case1-s01.json"}) {
+        const solver::Forest forest = load_forest(path);
+        EXPECT_EQ(parse_forest_geojson(forest_to_geojson(forest).dump()), forest) << path;
+    }
+    solver::Forest wgs84 = testing::tiny_planar_forest();
+    wgs84.crs = solver::Crs::wgs84;
+    wgs84.base = {8.3, 48.55};
+    for (auto& p : wgs84.points) p.at = {8.3 + p.at.x / 100, 48.55 + p.at.y / 100};
+    wgs84.uav.speed_kmh = 54;
+    wgs84.uav.max_sortie_km = 80;
+    EXPECT_EQ(parse_forest_geojson(forest_to_geojson(wgs84).dump()), wgs84);
+}
+
+TEST(GeoJson, ForestUsesLonLatOrderAndMarksPlanarKm) {
+    const json wgs84 = forest_to_geojson(
+        parse_forest(R"({"name":"w","crs":"wgs84","base":{"lon":8.3,"lat":48.5},
+                         "points":[{"name":"A","level":"high","lon":8.4,"lat":48.6}]})"));
+    EXPECT_FALSE(wgs84.contains("crs"));
+    EXPECT_EQ(wgs84["features"][0]["geometry"]["coordinates"], json::parse("[8.3, 48.5]"));
+    EXPECT_EQ(wgs84["features"][0]["properties"]["role"], "base");
+    EXPECT_EQ(wgs84["features"][1]["geometry"]["coordinates"], json::parse("[8.4, 48.6]"));
+    EXPECT_EQ(wgs84["features"][1]["properties"]["name"], "A");
+    EXPECT_EQ(wgs84["features"][1]["properties"]["level"], "high");
+    EXPECT_EQ(forest_to_geojson(testing::tiny_planar_forest())["crs"], "planar-km");
+}
+
+TEST(GeoJson, ParsesACollectionFromAGisTool) {
+    const solver::Forest forest = parse_forest_geojson(collection(
+        base_feature("[8.3, 48.5, 410]") + "," + point_feature("T1", "high", "[8.35, 48.6]") + "," +
+            point_feature("T2", "low", "[8.2, 48.52]"),
+        R"("properties":{"name":"Black Forest","rounds":3},"uav":{"max_leg_km":50},)"));
+    EXPECT_EQ(forest.name, "Black Forest");
+    EXPECT_EQ(forest.crs, solver::Crs::wgs84);
+    EXPECT_EQ(forest.rounds, 3);
+    EXPECT_EQ(forest.uav.max_leg_km, 50);
+    EXPECT_EQ(forest.base, (solver::Coord{8.3, 48.5}));
+    ASSERT_EQ(forest.points.size(), 2u);
+    EXPECT_EQ(forest.points[0].name, "T1");
+    EXPECT_EQ(forest.points[0].at, (solver::Coord{8.35, 48.6}));
+    EXPECT_EQ(forest.points[1].level, solver::Level::low);
+}
+
+TEST(GeoJson, MalformedCollectionsAre400WithPointersIntoTheBody) {
+    Thrown t = errors_of(collection(point_feature("A", "high", "[1, 2]")));
+    EXPECT_EQ(t.status, 400);
+    EXPECT_TRUE(t.has("/features"));  // no base
+
+    t = errors_of(collection(base_feature() + "," + point_feature("A", "high", "[8.4]")));
+    EXPECT_EQ(t.status, 400);
+    EXPECT_TRUE(t.has("/features/1/geometry/coordinates"));
+
+    t = errors_of(collection(base_feature() + R"(,{"type":"Feature","geometry":{"type":"LineString",
+        "coordinates":[[1,2],[3,4]]},"properties":{"name":"A","level":"high"}})"));
+    EXPECT_TRUE(t.has("/features/1/geometry/type"));
+
+    t = errors_of(collection(base_feature() + "," + base_feature()));
+    EXPECT_TRUE(t.has("/features/1/properties/role"));
+
+    t = errors_of(collection(base_feature() + R"(,{"type":"Feature","geometry":{"type":"Point",
+        "coordinates":[8.4,48.6]},"properties":{"name":"A","levle":"high"}})"));
+    EXPECT_TRUE(t.has("/features/1/properties/levle"));
+    EXPECT_TRUE(t.has("/features/1/properties/level"));
+
+    EXPECT_TRUE(errors_of(R"({"type":"Feature","features":[]})").has("/type"));
+    EXPECT_TRUE(errors_of(collection(base_feature(), R"("crs":"EPSG:3857",)")).has("/crs"));
+    EXPECT_EQ(errors_of("[1,2").status, 400);
+}
+
+TEST(GeoJson, UnplannableForestsAre422WithPointersIntoTheBody) {
+    // A duplicate name, reported at the second feature's name.
+    Thrown t = errors_of(collection(base_feature() + "," + point_feature("A", "high", "[8.4, 48.6]") + "," +
+                                    point_feature("A", "low", "[8.5, 48.6]")));
+    EXPECT_EQ(t.status, 422);
+    EXPECT_TRUE(t.has("/features/2/properties/name"));
+
+    // Latitude out of range: the second coordinate of the geometry.
+    t = errors_of(collection(base_feature() + "," + point_feature("A", "high", "[8.4, 148.6]")));
+    EXPECT_EQ(t.status, 422);
+    EXPECT_TRUE(t.has("/features/1/geometry/coordinates/1"));
+
+    // A point beyond max_leg_km; the limit came from the collection's properties.
+    t = errors_of(collection(base_feature() + "," + point_feature("Far", "high", "[9.9, 48.5]"),
+                             R"("properties":{"uav":{"max_leg_km":10}},)"));
+    EXPECT_EQ(t.status, 422);
+    ASSERT_FALSE(t.errors.empty());
+    EXPECT_EQ(t.errors[0].pointer.rfind("/features/1", 0), 0u) << t.errors[0].pointer;
+
+    t = errors_of(collection(base_feature() + "," + point_feature("A", "high", "[8.4, 48.6]"), R"("rounds":0,)"));
+    EXPECT_EQ(t.status, 422);
+    EXPECT_TRUE(t.has("/rounds"));
+
+    t = errors_of(collection(base_feature() + "," + point_feature("A", "high", "[8.4, 48.6]"),
+                             R"("properties":{"rounds":0},)"));
+    EXPECT_TRUE(t.has("/properties/rounds"));
+}
+
+TEST(GeoJson, TooManyFeaturesIs422BeforeReadingThem) {
+    std::string features = base_feature();
+    for (int i = 0; i < 4; ++i) features += "," + point_feature(("P" + std::to_string(i)).c_str(), "low", "[8.4, 48.6]");
+    InputLimits limits;
+    limits.max_points = 3;
+    try {
+        parse_forest_geojson(collection(features), limits);
+        FAIL();
+    } catch (const ValidationError& e) {
+        EXPECT_EQ(e.status(), 422);
+        EXPECT_EQ(e.errors().at(0).pointer, "/features");
+    }
+}
+
+TEST(GeoJson, PlanHasOneLineStringPerSortieFromBaseToBase) {
+    const solver::Forest forest = load_forest("bench/instances/case3-s01.json");
+    const solver::Plan plan = simple_plan(forest);
+    const json doc = plan_to_geojson(forest, plan);
+    EXPECT_EQ(doc["type"], "FeatureCollection");
+    EXPECT_EQ(doc["crs"], "planar-km");
+    std::size_t lines = 0, stops = 0, bases = 0, expected_stops = 0;
+    for (const auto& round : plan.rounds)
+        for (const auto& sortie : round.sorties) expected_stops += sortie.stops.size();
+    for (const json& feature : doc["features"]) {
+        const json& p = feature["properties"];
+        if (feature["geometry"]["type"] == "LineString") {
+            const int r = p["round"].get<int>() - 1, s = p["sortie"].get<int>() - 1;
+            const auto& sortie = plan.rounds[static_cast<std::size_t>(r)].sorties[static_cast<std::size_t>(s)];
+            const json& line = feature["geometry"]["coordinates"];
+            ASSERT_EQ(line.size(), sortie.stops.size() + 2);
+            EXPECT_EQ(line.front(), json::array({forest.base.x, forest.base.y}));
+            EXPECT_EQ(line.back(), line.front());
+            const auto& first = forest.points[static_cast<std::size_t>(sortie.stops[0] - 1)].at;
+            EXPECT_EQ(line[1], json::array({first.x, first.y}));
+            EXPECT_DOUBLE_EQ(p["distance_km"].get<double>(), sortie.km);
+            ++lines;
+        } else if (p["role"] == "base") {
+            ++bases;
+        } else {
+            EXPECT_EQ(p["role"], "stop");
+            EXPECT_TRUE(p.contains("round") && p.contains("order") && p.contains("name"));
+            ++stops;
+        }
+    }
+    std::size_t sorties = 0;
+    for (const auto& round : plan.rounds) sorties += round.sorties.size();
+    EXPECT_EQ(lines, sorties);
+    EXPECT_EQ(bases, 1u);
+    EXPECT_EQ(stops, expected_stops);
+}
+
+TEST(GeoJson, PlanLayersKeepOneGeometryType) {
+    const solver::Forest forest = load_forest("bench/instances/case1-s01.json");
+    const solver::Plan plan = simple_plan(forest);
+    for (const json& f : plan_to_geojson(forest, plan, GeoLayer::points)["features"])
+        EXPECT_EQ(f["geometry"]["type"], "Point");
+    for (const json& f : plan_to_geojson(forest, plan, GeoLayer::sorties)["features"])
+        EXPECT_EQ(f["geometry"]["type"], "LineString");
+}
+
+TEST(GeoJson, Wgs84PlanIsLonLatWithoutCrsMember) {
+    const solver::Forest forest = load_forest("bench/instances/wgs84-blackforest-s01.json");
+    const json doc = plan_to_geojson(forest, simple_plan(forest), GeoLayer::sorties);
+    EXPECT_FALSE(doc.contains("crs"));
+    EXPECT_EQ(doc["features"][0]["geometry"]["coordinates"][0], json::array({8.3, 48.55}));
+    EXPECT_TRUE(doc["features"][0]["properties"].contains("flight_minutes"));
+}
+
+}  // namespace
+}  // namespace lookout::api
