@@ -1,0 +1,436 @@
+#include "solver/local_search.h"
+
+#include <algorithm>
+#include <cassert>
+#include <initializer_list>
+#include <numeric>
+
+#include "solver/split.h"
+
+namespace lookout::solver {
+namespace {
+
+// A move must gain more than this to count: it keeps float noise from cycling.
+constexpr double kGainEpsKm = 1e-9;
+
+std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+
+}  // namespace
+
+// ---------------------------------------------------------------- Neighbours
+
+Neighbours::Neighbours(const Instance& instance, int k) {
+    const int n = instance.node_count();
+    k_ = std::max(0, std::min(k, n - 1));
+    lists_.resize(idx(n) * idx(k_));
+    std::vector<int> others;
+    for (int u = 0; u < n; ++u) {
+        others.clear();
+        for (int v = 0; v < n; ++v)
+            if (v != u) others.push_back(v);
+        // Ties broken by node number keep the lists the same on every platform.
+        auto closer = [&](int a, int b) {
+            const double da = instance.km(u, a), db = instance.km(u, b);
+            return da < db || (da == db && a < b);
+        };
+        std::partial_sort(others.begin(), others.begin() + k_, others.end(), closer);
+        std::copy(others.begin(), others.begin() + k_, lists_.begin() + static_cast<std::ptrdiff_t>(idx(u) * idx(k_)));
+    }
+}
+
+std::span<const int> Neighbours::of(int node) const {
+    return {lists_.data() + idx(node) * idx(k_), idx(k_)};
+}
+
+// ---------------------------------------------------------------- Tours
+
+Tours::Tours(const Instance& instance, const RoundOrders& orders) : instance_(&instance) {
+    tour_.resize(orders.size());
+    pos_.assign(orders.size(), std::vector<int>(idx(instance.node_count()), -1));
+    for (std::size_t r = 0; r < orders.size(); ++r) {
+        tour_[r].reserve(idx(instance.node_count()));
+        tour_[r].push_back(0);
+        tour_[r].insert(tour_[r].end(), orders[r].begin(), orders[r].end());
+        reindex(static_cast<int>(r), 0, size(static_cast<int>(r)) - 1);
+    }
+}
+
+int Tours::at(int round, int position) const {
+    const auto& tour = tour_[idx(round)];
+    return tour[idx(position) % tour.size()];
+}
+
+int Tours::round_of_low(int node) const {
+    for (int r = 0; r < rounds(); ++r)
+        if (contains(r, node)) return r;
+    return -1;
+}
+
+double Tours::tour_km(int round) const {
+    const auto& tour = tour_[idx(round)];
+    double km = 0;
+    for (std::size_t i = 0; i < tour.size(); ++i) km += instance_->km(tour[i], tour[(i + 1) % tour.size()]);
+    return km;
+}
+
+RoundOrders Tours::orders() const {
+    RoundOrders orders;
+    for (int r = 0; r < rounds(); ++r) orders.emplace_back(order(r).begin(), order(r).end());
+    return orders;
+}
+
+void Tours::reindex(int round, int from, int to) {
+    auto& tour = tour_[idx(round)];
+    auto& pos = pos_[idx(round)];
+    for (int p = from; p <= to; ++p) pos[idx(tour[idx(p)])] = p;
+}
+
+void Tours::reverse_path(int round, int first, int last) {
+    const int n = size(round);
+    first %= n;
+    last %= n;
+    // A path through the base is reversed as its complement: the same closed tour.
+    if (first == 0 || first > last) {
+        const int from = last + 1, to = first - 1 + (first == 0 ? n : 0);
+        first = from;
+        last = to;
+    }
+    auto& tour = tour_[idx(round)];
+    std::reverse(tour.begin() + first, tour.begin() + last + 1);
+    reindex(round, first, last);
+}
+
+void Tours::move_segment(int round, int first, int length, int after, bool reversed) {
+    auto& tour = tour_[idx(round)];
+    const auto begin = tour.begin();
+    int lo, hi, seg;
+    if (after >= first + length) {
+        std::rotate(begin + first, begin + first + length, begin + after + 1);
+        lo = first;
+        hi = after;
+        seg = after - length + 1;
+    } else {
+        assert(after < first - 1);
+        std::rotate(begin + after + 1, begin + first, begin + first + length);
+        lo = after + 1;
+        hi = first + length - 1;
+        seg = after + 1;
+    }
+    if (reversed) std::reverse(begin + seg, begin + seg + length);
+    reindex(round, lo, hi);
+}
+
+void Tours::erase(int round, int node) {
+    const int p = position(round, node);
+    auto& tour = tour_[idx(round)];
+    tour.erase(tour.begin() + p);
+    pos_[idx(round)][idx(node)] = -1;
+    reindex(round, p, size(round) - 1);
+}
+
+void Tours::insert_after(int round, int after_node, int node) {
+    const int p = position(round, after_node) + 1;
+    auto& tour = tour_[idx(round)];
+    tour.insert(tour.begin() + p, node);
+    reindex(round, p, size(round) - 1);
+}
+
+void Tours::restore(int round, std::vector<int> tour) {
+    for (int node : tour_[idx(round)]) pos_[idx(round)][idx(node)] = -1;
+    tour_[idx(round)] = std::move(tour);
+    reindex(round, 0, size(round) - 1);
+}
+
+// ---------------------------------------------------------------- moves
+
+double evaluate(const Tours& tours, const TwoOpt& move) {
+    const Instance& in = tours.instance();
+    const int ta = tours.at(move.round, move.a), ta1 = tours.at(move.round, move.a + 1);
+    const int tb = tours.at(move.round, move.b), tb1 = tours.at(move.round, move.b + 1);
+    return in.km(ta, tb) + in.km(ta1, tb1) - in.km(ta, ta1) - in.km(tb, tb1);
+}
+
+void apply(Tours& tours, const TwoOpt& move) { tours.reverse_path(move.round, move.a + 1, move.b); }
+
+double evaluate(const Tours& tours, const OrOpt& move) {
+    const Instance& in = tours.instance();
+    const int r = move.round;
+    const int first = tours.at(r, move.first), last = tours.at(r, move.first + move.length - 1);
+    const int before = tours.at(r, move.first - 1), behind = tours.at(r, move.first + move.length);
+    const int x = tours.at(r, move.after), y = tours.at(r, move.after + 1);
+    const double removed = in.km(before, behind) - in.km(before, first) - in.km(last, behind);
+    const double inserted = move.reversed ? in.km(x, last) + in.km(first, y) : in.km(x, first) + in.km(last, y);
+    return removed + inserted - in.km(x, y);
+}
+
+void apply(Tours& tours, const OrOpt& move) {
+    tours.move_segment(move.round, move.first, move.length, move.after, move.reversed);
+}
+
+namespace {
+
+// Distance saved by taking `node` out of `round`.
+double removal_km(const Tours& tours, int round, int node) {
+    const Instance& in = tours.instance();
+    const int p = tours.prev(round, node), s = tours.next(round, node);
+    return in.km(p, s) - in.km(p, node) - in.km(node, s);
+}
+
+// Cost of putting `node` after `after` in `round`, as if `gone` had left the round.
+double insertion_km(const Tours& tours, int round, int after, int node, int gone) {
+    const Instance& in = tours.instance();
+    int y = tours.next(round, after);
+    if (y == gone) y = tours.next(round, gone);
+    return in.km(after, node) + in.km(node, y) - in.km(after, y);
+}
+
+}  // namespace
+
+double evaluate(const Tours& tours, const RelocateLow& move) {
+    const int from = tours.round_of_low(move.node);
+    return removal_km(tours, from, move.node) + insertion_km(tours, move.to_round, move.after, move.node, -1);
+}
+
+void apply(Tours& tours, const RelocateLow& move) {
+    tours.erase(tours.round_of_low(move.node), move.node);
+    tours.insert_after(move.to_round, move.after, move.node);
+}
+
+double evaluate(const Tours& tours, const SwapLow& move) {
+    const int a = tours.round_of_low(move.u), b = tours.round_of_low(move.w);
+    return removal_km(tours, a, move.u) + removal_km(tours, b, move.w) +
+           insertion_km(tours, b, move.u_after, move.u, move.w) +
+           insertion_km(tours, a, move.w_after, move.w, move.u);
+}
+
+void apply(Tours& tours, const SwapLow& move) {
+    const int a = tours.round_of_low(move.u), b = tours.round_of_low(move.w);
+    tours.erase(a, move.u);
+    tours.erase(b, move.w);
+    tours.insert_after(b, move.u_after, move.u);
+    tours.insert_after(a, move.w_after, move.w);
+}
+
+// ---------------------------------------------------------------- the descent
+
+// One run to a local optimum: a queue of nodes whose surroundings changed; each is
+// looked at once per change and gives the first improving move found around it.
+class LocalSearch::Descent {
+  public:
+    Descent(const Instance& instance, const Neighbours& neighbours, const RoundOrders& orders, Rng& rng)
+        : in_(instance), nb_(neighbours), tours_(instance, orders), limits_(instance.has_limits()) {
+        queued_.assign(idx(instance.node_count()), false);
+        std::vector<int> points(idx(instance.point_count()));
+        std::iota(points.begin(), points.end(), 1);
+        rng.shuffle(points);
+        for (int node : points) push(node);
+        for (int r = 0; r < tours_.rounds(); ++r) cost_.push_back(round_cost(r));
+    }
+
+    double run() {
+        while (head_ < queue_.size()) {
+            const int u = queue_[head_++];
+            queued_[idx(u)] = false;
+            if (improve(u)) push(u);
+            if (head_ > 4096 && head_ * 2 > queue_.size()) {  // keep the queue small
+                queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head_));
+                head_ = 0;
+            }
+        }
+        // Recomputed rather than summed from deltas, so equal plans compare equal.
+        double km = 0;
+        for (int r = 0; r < tours_.rounds(); ++r) km += round_cost(r);
+        return km;
+    }
+
+    RoundOrders orders() const { return tours_.orders(); }
+
+  private:
+    void push(int node) {
+        if (node <= 0 || queued_[idx(node)]) return;
+        queued_[idx(node)] = true;
+        queue_.push_back(node);
+    }
+
+    double round_cost(int r) const {
+        return limits_ ? split_km(in_, tours_.order(r)) : tours_.tour_km(r);
+    }
+
+    // Takes the move if it gains. Without limits the plain delta decides. With limits
+    // the move is applied, the touched rounds re-cut, and undone unless they got
+    // shorter: the plain delta only screens (a plain loss can be a split gain).
+    template <typename Move>
+    bool take(const Move& move, double delta, std::initializer_list<int> rounds, std::initializer_list<int> touched) {
+        if (!limits_) {
+            if (delta >= -kGainEpsKm) return false;
+            for (int node : touched) push(node);
+            apply(tours_, move);
+            for (int r : rounds) {
+                cost_[idx(r)] += delta;
+                delta = 0;  // a two-round move books its whole delta once
+            }
+            return true;
+        }
+        if (delta >= screen_km_) return false;
+        saved_.clear();
+        double before = 0;
+        for (int r : rounds) {
+            saved_.push_back(tours_.save(r));
+            before += cost_[idx(r)];
+        }
+        apply(tours_, move);
+        double after = 0;
+        for (int r : rounds) after += round_cost(r);
+        if (after < before - kGainEpsKm) {
+            for (int r : rounds) cost_[idx(r)] = round_cost(r);
+            for (int node : touched) push(node);
+            return true;
+        }
+        std::size_t i = 0;
+        for (int r : rounds) tours_.restore(r, std::move(saved_[i++]));
+        return false;
+    }
+
+    bool improve(int u) {
+        for (int r = 0; r < tours_.rounds(); ++r)
+            if (tours_.contains(r, u) && improve_in_round(r, u)) return true;
+        if (in_.is_high(u) || tours_.rounds() < 2) return false;
+        return relocate(u) || swap(u);
+    }
+
+    bool improve_in_round(int r, int u) {
+        const int n = tours_.size(r);
+        const int i = tours_.position(r, u);
+        for (int v : nb_.of(u)) {
+            const int j = tours_.position(r, v);
+            if (j < 0) continue;
+            // two_opt, new edge (u, v): with u's and v's successors, or predecessors.
+            if (j != (i + 1) % n && i != (j + 1) % n) {
+                const TwoOpt after{r, i, j};
+                if (take(after, evaluate(tours_, after), {r},
+                         {u, v, tours_.at(r, i + 1), tours_.at(r, j + 1)}))
+                    return true;
+                const TwoOpt before{r, (i + n - 1) % n, (j + n - 1) % n};
+                if (take(before, evaluate(tours_, before), {r},
+                         {u, v, tours_.at(r, i + n - 1), tours_.at(r, j + n - 1)}))
+                    return true;
+            }
+            // or_opt: a segment with u at one end lands next to v.
+            for (int length = 1; length <= 3; ++length) {
+                for (int forward = 0; forward < (length == 1 ? 1 : 2); ++forward) {
+                    const int first = forward ? i : i - length + 1;
+                    const int last = first + length - 1;
+                    if (first < 1 || last > n - 1) continue;
+                    if (j >= first && j <= last) continue;
+                    const bool u_first = first == i;
+                    // After v, u must lead; before v, u must trail.
+                    for (int side = 0; side < 2; ++side) {
+                        const int after = side == 0 ? j : (j + n - 1) % n;
+                        if (after >= first - 1 && after <= last) continue;
+                        const bool reversed = side == 0 ? !u_first : u_first && length > 1;
+                        const OrOpt move{r, first, length, after, reversed};
+                        if (take(move, evaluate(tours_, move), {r},
+                                 {tours_.at(r, first), tours_.at(r, last), tours_.at(r, first - 1),
+                                  tours_.at(r, last + 1), tours_.at(r, after), tours_.at(r, after + 1)}))
+                            return true;
+                    }
+                }
+            }
+        }
+        return false;
+    }
+
+    // relocate_low: the best slot next to a neighbour in another round.
+    bool relocate(int u) {
+        const int from = tours_.round_of_low(u);
+        const double removed = removal_km(tours_, from, u);
+        RelocateLow best;
+        double best_delta = 0;
+        bool found = false;
+        for (int v : nb_.of(u)) {
+            for (int r = 0; r < tours_.rounds(); ++r) {
+                if (r == from || !tours_.contains(r, v)) continue;
+                for (int after : {v, tours_.prev(r, v)}) {
+                    const RelocateLow move{u, r, after};
+                    const double delta = removed + insertion_km(tours_, r, after, u, -1);
+                    if (limits_) {
+                        if (take(move, delta, {from, r}, {u, tours_.prev(from, u), tours_.next(from, u), after,
+                                                         tours_.next(r, after)}))
+                            return true;
+                    } else if (!found || delta < best_delta) {
+                        best = move;
+                        best_delta = delta;
+                        found = true;
+                    }
+                }
+            }
+        }
+        if (!found) return false;
+        return take(best, best_delta, {from, best.to_round},
+                    {u, tours_.prev(from, u), tours_.next(from, u), best.after, tours_.next(best.to_round, best.after)});
+    }
+
+    // Best slot for `node` in `round` once `gone` has left it: in gone's place or next
+    // to one of node's neighbours.
+    std::pair<int, double> best_slot(int round, int node, int gone) const {
+        int best_after = tours_.prev(round, gone);
+        double best = insertion_km(tours_, round, best_after, node, gone);
+        for (int v : nb_.of(node)) {
+            if (v == gone || !tours_.contains(round, v)) continue;
+            int p = tours_.prev(round, v);
+            if (p == gone) p = tours_.prev(round, gone);
+            for (int after : {v, p}) {
+                const double km = insertion_km(tours_, round, after, node, gone);
+                if (km < best) {
+                    best = km;
+                    best_after = after;
+                }
+            }
+        }
+        return {best_after, best};
+    }
+
+    // swap_low: u and a nearby low point w of another round trade rounds, each to its
+    // best slot in the other's round.
+    bool swap(int u) {
+        const int a = tours_.round_of_low(u);
+        const double removed_u = removal_km(tours_, a, u);
+        for (int w : nb_.of(u)) {
+            if (w == 0 || in_.is_high(w) || tours_.contains(a, w)) continue;
+            const int b = tours_.round_of_low(w);
+            const auto [u_after, u_km] = best_slot(b, u, w);
+            const auto [w_after, w_km] = best_slot(a, w, u);
+            const double delta = removed_u + removal_km(tours_, b, w) + u_km + w_km;
+            const SwapLow move{u, w, u_after, w_after};
+            if (take(move, delta, {a, b},
+                     {u, w, tours_.prev(a, u), tours_.next(a, u), tours_.prev(b, w), tours_.next(b, w), u_after,
+                      w_after, tours_.next(b, u_after), tours_.next(a, w_after)}))
+                return true;
+        }
+        return false;
+    }
+
+    const Instance& in_;
+    const Neighbours& nb_;
+    Tours tours_;
+    bool limits_;
+    // With limits, moves whose plain delta is below this are re-cut and judged.
+    double screen_km_ = 0;
+    std::vector<double> cost_;
+    std::vector<int> queue_;
+    std::size_t head_ = 0;
+    std::vector<bool> queued_;
+    std::vector<std::vector<int>> saved_;
+};
+
+LocalSearch::LocalSearch(const Instance& instance, int neighbour_count)
+    : instance_(instance), neighbours_(instance, neighbour_count) {}
+
+double LocalSearch::run(RoundOrders& orders, Rng& rng) {
+    Descent descent(instance_, neighbours_, orders, rng);
+    const double km = descent.run();
+    orders = descent.orders();
+    return km;
+}
+
+}  // namespace lookout::solver
