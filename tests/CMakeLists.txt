@@ -34,3 +34,11 @@ set_tests_properties(validate_shared_instances PROPERTIES SKIP_RETURN_CODE 77 TI
 if(LOOKOUT_FUZZ)
     add_subdirectory(fuzz)
 endif()
+
+# Reliability: a real `lookout serve` process killed, drained and fed bad input.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(check crash drain bad_input)
+    add_test(NAME reliability_${check}
+        COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reliability/${check}_test.py $<TARGET_FILE:lookout>)
+    set_tests_properties(reliability_${check} PROPERTIES LABELS reliability TIMEOUT 600)
+endforeach()

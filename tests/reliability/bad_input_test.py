@@ -1,0 +1,197 @@
+#!/usr/bin/env python3
+"""A corpus of bad requests: every answer must be a 4xx application/problem+json, the
+server must stay alive after each, and the tables must not change.
+
+usage: bad_input_test.py BUILD/lookout
+"""
+import copy
+import gzip
+import json
+import sys
+
+from service import Service, load_forest, table_counts, temp_db
+
+CT_JSON = {"Content-Type": "application/json"}
+
+
+def forest_variants(good):
+    """(label, body) pairs of forest documents that must be refused."""
+    def edit(fn):
+        doc = copy.deepcopy(good)
+        fn(doc)
+        return json.dumps(doc)
+
+    v = []
+    v.append(("name number", edit(lambda d: d.__setitem__("name", 3))))
+    v.append(("name null", edit(lambda d: d.__setitem__("name", None))))
+    v.append(("name empty", edit(lambda d: d.__setitem__("name", ""))))
+    v.append(("name huge", edit(lambda d: d.__setitem__("name", "x" * 10000))))
+    v.append(("name missing", edit(lambda d: d.pop("name"))))
+    v.append(("crs unknown", edit(lambda d: d.__setitem__("crs", "utm"))))
+    v.append(("base missing", edit(lambda d: d.pop("base"))))
+    v.append(("base array", edit(lambda d: d.__setitem__("base", [0, 0]))))
+    v.append(("base lon in planar", edit(lambda d: d.__setitem__("base", {"lon": 0, "lat": 0}))))
+    v.append(("rounds zero", edit(lambda d: d.__setitem__("rounds", 0))))
+    v.append(("rounds negative", edit(lambda d: d.__setitem__("rounds", -1))))
+    v.append(("rounds string", edit(lambda d: d.__setitem__("rounds", "2"))))
+    v.append(("rounds fraction", edit(lambda d: d.__setitem__("rounds", 1.5))))
+    v.append(("rounds huge", edit(lambda d: d.__setitem__("rounds", 10 ** 12))))
+    v.append(("uav string", edit(lambda d: d.__setitem__("uav", "fast"))))
+    v.append(("uav negative", edit(lambda d: d.__setitem__("uav", {"max_leg_km": -5}))))
+    v.append(("uav unknown field", edit(lambda d: d.__setitem__("uav", {"max_alt_m": 5}))))
+    v.append(("uav unreachable", edit(lambda d: d.__setitem__("uav", {"max_leg_km": 1}))))
+    v.append(("sortie unreachable", edit(lambda d: d.__setitem__("uav", {"max_sortie_km": 2}))))
+    v.append(("points missing", edit(lambda d: d.pop("points"))))
+    v.append(("points object", edit(lambda d: d.__setitem__("points", {"a": 1}))))
+    v.append(("point not object", edit(lambda d: d["points"].__setitem__(0, "H1"))))
+    v.append(("point x string", edit(lambda d: d["points"][0].__setitem__("x", "1.0"))))
+    v.append(("point x bool", edit(lambda d: d["points"][0].__setitem__("x", True))))
+    v.append(("point x NaN string", edit(lambda d: d["points"][0].__setitem__("x", "NaN"))))
+    v.append(("point y missing", edit(lambda d: d["points"][0].pop("y"))))
+    v.append(("point level", edit(lambda d: d["points"][0].__setitem__("level", "medium"))))
+    v.append(("point level missing", edit(lambda d: d["points"][0].pop("level"))))
+    v.append(("point name missing", edit(lambda d: d["points"][0].pop("name"))))
+    v.append(("point unknown field", edit(lambda d: d["points"][0].__setitem__("colour", "red"))))
+    v.append(("duplicate point names", edit(lambda d: d["points"][1].__setitem__("name", d["points"][0]["name"]))))
+    v.append(("unknown field", edit(lambda d: d.__setitem__("owner", "me"))))
+    v.append(("wgs84 lon out of range", edit(lambda d: (d.__setitem__("crs", "wgs84"),
+                                                         d.__setitem__("base", {"lon": 500, "lat": 0}),
+                                                         [p.update({"lon": p.pop("x"), "lat": p.pop("y")}) for p in d["points"]]))))
+    v.append(("huge forest", json.dumps({"name": "huge", "base": {"x": 0, "y": 0},
+                                         "points": [{"name": f"P{i}", "level": "low", "x": i % 100, "y": i // 100}
+                                                    for i in range(6000)]})))
+    v.append(("number overflow", json.dumps(good).replace('"x": 0.0', '"x": 1e999', 1)))
+    v.append(("NaN literal", json.dumps(good).replace('"rounds": 2', '"rounds": NaN', 1)))
+    v.append(("Infinity literal", json.dumps(good).replace('"rounds": 2', '"rounds": Infinity', 1)))
+    v.append(("duplicate key", json.dumps(good)[:-1] + ', "name": "again"}'))
+    return v
+
+
+JSON_TEST_SUITE = [  # n_ cases in the spirit of JSONTestSuite
+    "", " ", "[", "]", "{", "}", "[1,]", "[1 2]", '{"a":1,}', "{'a':1}", '{"a" 1}', '{"a":}', "nul", "tru",
+    "[NaN]", "[-Infinity]", "[01]", "[.1]", "[1.]", "[+1]", "[-]", "[1e]", '["\\u00"]', '["\\x41"]', '["abc',
+    '{"a":"b"}}', '[1]x', '"\t"', "[\"a\nb\"]", '{"a":1 "b":2}', "[,1]", "[1,,2]", '{"a"::1}', "{1:2}",
+    "[" * 100000 + "]" * 100000, '{"a":' * 5000 + "1" + "}" * 5000, '["\\ud800"]', "[1e999]", "[-1e999]",
+    "123", '"a string"', "null", "true", "[]",
+]
+
+
+def main(binary):
+    db = temp_db()
+    service = Service(binary, db).start()
+    good = load_forest("case1-s01")
+    fid = service.json("POST", "/v1/forests", good, expect=201)["id"]
+    plan = service.json("POST", f"/v1/forests/{fid}/plans", {"algorithm": "msga", "generations": 50}, expect=202)
+    before = None
+
+    cases = []  # (label, kind, args)
+    for label, body in forest_variants(good):
+        cases.append((f"forest: {label}", "http", ("POST", "/v1/forests", body, CT_JSON)))
+    for i, body in enumerate(JSON_TEST_SUITE):
+        cases.append((f"json suite #{i}: {body[:20]!r}", "http", ("POST", "/v1/forests", body, CT_JSON)))
+    cases += [
+        ("NUL in body", "http", ("POST", "/v1/forests", json.dumps(good)[:20] + "\0" + json.dumps(good)[20:], CT_JSON)),
+        ("NUL after body", "http", ("POST", "/v1/forests", json.dumps(good) + "\0", CT_JSON)),
+        ("invalid UTF-8", "http", ("POST", "/v1/forests", b'{"name": "\xff\xfe", "base": {"x": 0, "y": 0}, "points": []}', CT_JSON)),
+        ("overlong UTF-8", "http", ("POST", "/v1/forests", b'{"name": "\xc0\xaf", "base": {"x": 0, "y": 0}, "points": []}', CT_JSON)),
+        ("text/plain", "http", ("POST", "/v1/forests", json.dumps(good), {"Content-Type": "text/plain"})),
+        ("application/xml", "http", ("POST", "/v1/forests", "<forest/>", {"Content-Type": "application/xml"})),
+        ("form encoded", "http", ("POST", "/v1/forests", "name=x", {"Content-Type": "application/x-www-form-urlencoded"})),
+        ("geojson not a collection", "http", ("POST", "/v1/forests", json.dumps({"type": "Point", "coordinates": [0, 0]}),
+                                              {"Content-Type": "application/geo+json"})),
+        ("geojson no base", "http", ("POST", "/v1/forests", json.dumps({"type": "FeatureCollection", "features": []}),
+                                     {"Content-Type": "application/geo+json"})),
+        ("body too large", "http", ("POST", "/v1/forests", "[" + " " * (9 * 1024 * 1024) + "]", CT_JSON)),
+        ("unknown forest", "http", ("GET", "/v1/forests/987654", None, {})),
+        ("non-numeric forest id", "http", ("GET", "/v1/forests/abc", None, {})),
+        ("huge forest id", "http", ("GET", "/v1/forests/99999999999999999999999", None, {})),
+        ("unknown plan", "http", ("GET", "/v1/plans/987654", None, {})),
+        ("delete unknown forest", "http", ("DELETE", "/v1/forests/987654", None, {})),
+        ("delete unknown plan", "http", ("DELETE", "/v1/plans/987654", None, {})),
+        ("plan unknown forest", "http", ("POST", "/v1/forests/987654/plans", "{}", CT_JSON)),
+        ("unknown point", "http", ("GET", f"/v1/forests/{fid}/points/987654", None, {})),
+        ("unknown path", "http", ("GET", "/v1/nothing", None, {})),
+        ("path traversal", "http", ("GET", "/../../etc/passwd", None, {})),
+        ("encoded traversal", "http", ("GET", "/v1/%2e%2e/%2e%2e/etc/passwd", None, {})),
+        ("wrong method", "http", ("PUT", "/v1/forests", json.dumps(good), CT_JSON)),
+        ("wrong method on plan", "http", ("PATCH", f"/v1/plans/{plan['id']}", "{}", CT_JSON)),
+        ("plan: unknown algorithm", "http", ("POST", f"/v1/forests/{fid}/plans", '{"algorithm": "fast"}', CT_JSON)),
+        ("plan: population 0", "http", ("POST", f"/v1/forests/{fid}/plans", '{"population": 0}', CT_JSON)),
+        ("plan: population huge", "http", ("POST", f"/v1/forests/{fid}/plans", '{"population": 100000000}', CT_JSON)),
+        ("plan: generations negative", "http", ("POST", f"/v1/forests/{fid}/plans", '{"generations": -5}', CT_JSON)),
+        ("plan: time limit string", "http", ("POST", f"/v1/forests/{fid}/plans", '{"time_limit_s": "1"}', CT_JSON)),
+        ("plan: time limit huge", "http", ("POST", f"/v1/forests/{fid}/plans", '{"time_limit_s": 1e9}', CT_JSON)),
+        ("plan: seed negative", "http", ("POST", f"/v1/forests/{fid}/plans", '{"seed": -1}', CT_JSON)),
+        ("plan: seed fraction", "http", ("POST", f"/v1/forests/{fid}/plans", '{"seed": 1.5}', CT_JSON)),
+        ("plan: unknown field", "http", ("POST", f"/v1/forests/{fid}/plans", '{"speed": 3}', CT_JSON)),
+        ("plan: not an object", "http", ("POST", f"/v1/forests/{fid}/plans", '[1]', CT_JSON)),
+        ("plan: malformed", "http", ("POST", f"/v1/forests/{fid}/plans", '{"seed":', CT_JSON)),
+        ("patch: rounds 0", "http", ("PATCH", f"/v1/forests/{fid}", '{"rounds": 0}', CT_JSON)),
+        ("patch: unknown field", "http", ("PATCH", f"/v1/forests/{fid}", '{"colour": "red"}', CT_JSON)),
+        ("patch: empty", "http", ("PATCH", f"/v1/forests/{fid}", '{}', CT_JSON)),
+        ("patch: unreachable limit", "http", ("PATCH", f"/v1/forests/{fid}", '{"uav": {"max_leg_km": 0.5}}', CT_JSON)),
+        ("point: duplicate name", "http", ("POST", f"/v1/forests/{fid}/points", json.dumps(good["points"][0]), CT_JSON)),
+        ("point: bad level", "http", ("POST", f"/v1/forests/{fid}/points", '{"name": "Z", "level": "x", "x": 1, "y": 1}', CT_JSON)),
+        ("point: lon in planar", "http", ("POST", f"/v1/forests/{fid}/points", '{"name": "Z", "level": "low", "lon": 1, "lat": 1}', CT_JSON)),
+        ("point: malformed", "http", ("POST", f"/v1/forests/{fid}/points", '{"name"', CT_JSON)),
+    ]
+    body = json.dumps(good).encode()
+    chunked = b"%x\r\n%s\r\n0\r\n\r\n" % (len(body), body)
+    cases += [
+        ("chunked body", "raw", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                b"Transfer-Encoding: chunked\r\nConnection: close\r\n\r\n" + chunked),
+        ("gzip body", "raw", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                             b"Content-Encoding: gzip\r\nContent-Length: %d\r\nConnection: close\r\n\r\n" % len(gzip.compress(body))
+                             + gzip.compress(body)),
+        ("gzip bomb header", "raw", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                    b"Content-Encoding: gzip\r\nContent-Length: 200000000\r\nConnection: close\r\n\r\n"),
+        ("huge content-length", "raw", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                       b"Content-Length: 99999999999\r\nConnection: close\r\n\r\n{}"),
+    ]
+
+    failures = 0
+    for i, (label, kind, args) in enumerate(cases):
+        if i == 1:
+            before = table_counts(db)  # after the baseline plan has been stored
+        try:
+            if kind == "http":
+                method, path, payload, headers = args
+                status, headers_out, data = service.request(method, path, payload, headers)
+                content_type = headers_out.get("Content-Type", headers_out.get("content-type", ""))
+            else:
+                status, headers_out, data = service.raw(args)
+                content_type = headers_out.get("content-type", "")
+        except Exception as e:  # the server closed the connection or hung
+            status, content_type, data = 0, "", repr(e).encode()
+        problem_ok = content_type.startswith("application/problem+json")
+        if problem_ok:
+            try:
+                problem = json.loads(data)
+                problem_ok = problem.get("status") == status and "title" in problem
+            except ValueError:
+                problem_ok = False
+        alive = service.alive()
+        ok = 400 <= status < 500 and problem_ok and alive
+        if not ok:
+            failures += 1
+            print(f"FAIL {label}: status {status}, content-type {content_type!r}, alive {alive}, body {data[:200]!r}")
+        if not alive:
+            service.start()
+    if before is None:
+        before = table_counts(db)
+    after = table_counts(db)
+    # The baseline plan may have finished meanwhile (routes/convergence rows appear once).
+    unchanged = all(after[t] == before[t] for t in ("forests", "points", "plans"))
+    if not unchanged:
+        failures += 1
+        print(f"FAIL tables changed: before {before}, after {after}")
+    service.terminate()
+    service.proc.wait(timeout=30)
+    print(f"bad-input corpus: {len(cases)} requests, {len(cases) - failures} answered 4xx problem+json with the "
+          f"server alive; tables before {before}, after {after}")
+    print(f"bad input: {len(cases) - failures} passed, {failures} failed")
+    return 0 if failures == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1]))

@@ -1,0 +1,139 @@
+"""A real `lookout serve` process on a loopback port, for the reliability tests."""
+import http.client
+import json
+import os
+import signal
+import socket
+import sqlite3
+import subprocess
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Service:
+    def __init__(self, binary, db_path, *extra):
+        self.binary, self.db_path, self.extra = binary, db_path, list(extra)
+        self.port = free_port()
+        self.proc = None
+        self.log = open(db_path + ".log", "ab")
+
+    def start(self, timeout=20):
+        self.proc = subprocess.Popen(
+            [self.binary, "serve", "--host", "127.0.0.1", "--port", str(self.port),
+             "--db", self.db_path] + self.extra,
+            stdout=self.log, stderr=subprocess.STDOUT)
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"server exited with {self.proc.returncode}; log: {self.db_path}.log")
+            try:
+                status, _, _ = self.request("GET", "/v1/health", timeout=1)
+                if status == 200:
+                    return self
+            except OSError:
+                pass
+            time.sleep(0.05)
+        raise RuntimeError("server did not become healthy")
+
+    def kill9(self):
+        self.proc.send_signal(signal.SIGKILL)
+        self.proc.wait()
+
+    def terminate(self):
+        self.proc.send_signal(signal.SIGTERM)
+
+    def alive(self):
+        try:
+            return self.proc.poll() is None and self.request("GET", "/v1/health", timeout=5)[0] == 200
+        except OSError:
+            return False
+
+    def request(self, method, path, body=None, headers=None, timeout=30):
+        conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
+        try:
+            if isinstance(body, (dict, list)):
+                body = json.dumps(body)
+                headers = {"Content-Type": "application/json", **(headers or {})}
+            conn.request(method, path, body=body, headers=headers or {})
+            response = conn.getresponse()
+            data = response.read()
+            return response.status, dict(response.getheaders()), data
+        finally:
+            conn.close()
+
+    def json(self, method, path, body=None, headers=None, expect=None):
+        status, response_headers, data = self.request(method, path, body, headers)
+        if expect is not None and status != expect:
+            raise AssertionError(f"{method} {path}: {status} {data[:300]!r}")
+        return json.loads(data) if data else None
+
+    def raw(self, payload, timeout=10):
+        """Sends bytes as they are; returns (status, headers, body) of the answer."""
+        with socket.create_connection(("127.0.0.1", self.port), timeout=timeout) as s:
+            s.sendall(payload)
+            s.shutdown(socket.SHUT_WR)
+            chunks = []
+            try:
+                while True:
+                    chunk = s.recv(65536)
+                    if not chunk:
+                        break
+                    chunks.append(chunk)
+            except socket.timeout:
+                pass
+        data = b"".join(chunks)
+        head, _, body = data.partition(b"\r\n\r\n")
+        lines = head.decode("latin-1").split("\r\n")
+        status = int(lines[0].split()[1]) if lines and len(lines[0].split()) > 1 else 0
+        headers = {}
+        for line in lines[1:]:
+            if ":" in line:
+                k, v = line.split(":", 1)
+                headers[k.strip().lower()] = v.strip()
+        return status, headers, body
+
+
+def load_forest(name):
+    with open(os.path.join(ROOT, "bench", "instances", name + ".json")) as f:
+        return json.load(f)
+
+
+def wait_plans(service, ids, timeout=300):
+    """Polls until every plan has ended; returns {id: plan}."""
+    deadline = time.time() + timeout
+    done = {}
+    while time.time() < deadline:
+        for pid in ids:
+            if pid in done:
+                continue
+            plan = service.json("GET", f"/v1/plans/{pid}", expect=200)
+            if plan["status"] in ("succeeded", "failed", "cancelled"):
+                done[pid] = plan
+        if len(done) == len(ids):
+            return done
+        time.sleep(0.1)
+    raise AssertionError(f"plans still running after {timeout}s: {sorted(set(ids) - set(done))}")
+
+
+def table_counts(db_path):
+    with sqlite3.connect(f"file:{db_path}?mode=ro", uri=True) as db:
+        return {t: db.execute(f"SELECT count(*) FROM {t}").fetchone()[0]
+                for t in ("forests", "points", "plans", "routes", "convergence")}
+
+
+def integrity(db_path):
+    with sqlite3.connect(f"file:{db_path}?mode=ro", uri=True) as db:
+        return db.execute("PRAGMA integrity_check").fetchone()[0]
+
+
+def temp_db():
+    directory = tempfile.mkdtemp(prefix="lookout-reliability-")
+    return os.path.join(directory, "lookout.db")
