@@ -240,6 +240,8 @@ const Row* find_row(const ForestRuns& forest, solver::Algorithm algorithm) {
 }
 
 std::string fixed(double value, int precision) {
+    // A best run equal to the optimum can come out at -1e-7 %: print it as 0.00.
+    if (value < 0 && value > -0.5 * std::pow(10.0, -precision)) value = 0;
     std::ostringstream text;
     text << std::fixed << std::setprecision(precision) << value;
     return text.str();
