@@ -1,9 +1,15 @@
 #pragma once
 // Forests and plans shared by the renderer tests (GeoJSON, SVG, missions, KML).
 
+#include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "tests/support/temp_dir.h"
 
 #include "api/forest_json.h"
 #include "solver/instance.h"
@@ -53,6 +59,42 @@ inline solver::Forest tiny_planar_forest() {
                      {"L1", solver::Level::low, {1, 9}},
                      {"L<2>", solver::Level::low, {9, 9}}};
     return forest;
+}
+
+// An XML document as parsed by an independent parser (Python's xml.dom.minidom):
+// {"root": tag, "attrs": {...} of the root, "counts": {"tag": n, "tag.class": n},
+//  "texts": {"tag": [text of each such element]} for the tags asked for}. nullopt when
+// python3 is missing; throws when the text is not well-formed XML.
+inline std::optional<nlohmann::json> parse_xml(const std::string& text, const std::vector<std::string>& text_tags = {}) {
+    static const char* kScript =
+        "import sys, json, xml.dom.minidom as m\n"
+        "d = m.parse(sys.argv[1]); r = d.documentElement; counts = {}; texts = {t: [] for t in sys.argv[2:]}\n"
+        "for e in [r] + list(r.getElementsByTagName('*')):\n"
+        "    counts[e.tagName] = counts.get(e.tagName, 0) + 1\n"
+        "    for c in e.getAttribute('class').split():\n"
+        "        counts[e.tagName + '.' + c] = counts.get(e.tagName + '.' + c, 0) + 1\n"
+        "    if e.tagName in texts:\n"
+        "        texts[e.tagName].append(''.join(n.data for n in e.childNodes if n.nodeType in (3, 4)))\n"
+        "print(json.dumps({'root': r.tagName, 'attrs': dict(r.attributes.items()), 'counts': counts, 'texts': texts}))\n";
+    static const bool has_python = std::system("python3 -c pass >/dev/null 2>&1") == 0;
+    if (!has_python) return std::nullopt;
+    TempDir dir;
+    std::ofstream(dir.file("doc.xml"), std::ios::binary) << text;
+    std::ofstream(dir.file("check.py")) << kScript;
+    std::string command = "python3 " + dir.file("check.py") + " " + dir.file("doc.xml");
+    for (const auto& tag : text_tags) command += " " + tag;
+    command += " 2>&1";
+    std::string output;
+    if (FILE* pipe = popen(command.c_str(), "r")) {
+        char buffer[4096];
+        while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+        if (pclose(pipe) != 0) throw std::runtime_error("not well-formed XML: " + output);
+    }
+    return nlohmann::json::parse(output);
+}
+
+inline int count_of(const nlohmann::json& summary, const std::string& key) {
+    return summary["counts"].value(key, 0);
 }
 
 }  // namespace lookout::testing
