@@ -141,7 +141,7 @@ TEST(GeoJson, UnplannableForestsAre422WithPointersIntoTheBody) {
 
 TEST(GeoJson, TooManyFeaturesIs422BeforeReadingThem) {
     std::string features = base_feature();
-    for (const char* name : {"P0", "P1", "P2", "P3"}) features += "," + point_feature(name, "low", "[8.4, 48.6]");
+    for (const char* name : {"P0", "P1", "P2", "P3"}) features.append(",").append(point_feature(name, "low", "[8.4, 48.6]"));
     InputLimits limits;
     limits.max_points = 3;
     try {
