@@ -1,6 +1,7 @@
 #include "solver/local_search.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <initializer_list>
 #include <numeric>
@@ -14,6 +15,18 @@ namespace {
 constexpr double kGainEpsKm = 1e-9;
 
 std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+
+// True when the UAV limits can make the optimal sortie cut of an order differ from
+// the one closed tour: a sortie limit, or a leg longer than max_leg_km (the paper's
+// 100 km in a 50 km square never binds, so those forests search at plain-tour speed).
+bool limits_bind(const Instance& instance) {
+    if (instance.uav().max_sortie_km) return true;
+    if (!instance.uav().max_leg_km) return false;
+    for (int i = 0; i < instance.node_count(); ++i)
+        for (int j = i + 1; j < instance.node_count(); ++j)
+            if (!instance.leg_ok(instance.km(i, j))) return true;
+    return false;
+}
 
 }  // namespace
 
@@ -53,11 +66,6 @@ Tours::Tours(const Instance& instance, const RoundOrders& orders) : instance_(&i
         tour_[r].insert(tour_[r].end(), orders[r].begin(), orders[r].end());
         reindex(static_cast<int>(r), 0, size(static_cast<int>(r)) - 1);
     }
-}
-
-int Tours::at(int round, int position) const {
-    const auto& tour = tour_[idx(round)];
-    return tour[idx(position) % tour.size()];
 }
 
 int Tours::round_of_low(int node) const {
@@ -216,15 +224,24 @@ void apply(Tours& tours, const SwapLow& move) {
 // One run to a local optimum: a queue of nodes whose surroundings changed; each is
 // looked at once per change and gives the first improving move found around it.
 class LocalSearch::Descent {
+    // Up to three slots (insert after `after`), cheapest first; -1 marks an empty one.
+    struct Slots {
+        int version = -1;
+        int after[3] = {-1, -1, -1};
+        double km[3] = {0, 0, 0};
+    };
+
   public:
-    Descent(const Instance& instance, const Neighbours& neighbours, const RoundOrders& orders, Rng& rng)
-        : in_(instance), nb_(neighbours), tours_(instance, orders), limits_(instance.has_limits()) {
+    Descent(const Instance& instance, const Neighbours& neighbours, const RoundOrders& orders, bool limits, Rng& rng)
+        : in_(instance), nb_(neighbours), tours_(instance, orders), limits_(limits) {
         queued_.assign(idx(instance.node_count()), false);
         std::vector<int> points(idx(instance.point_count()));
         std::iota(points.begin(), points.end(), 1);
         rng.shuffle(points);
         for (int node : points) push(node);
         for (int r = 0; r < tours_.rounds(); ++r) cost_.push_back(round_cost(r));
+        slots_.resize(idx(tours_.rounds()) * idx(instance.node_count()));
+        version_.assign(idx(tours_.rounds()), 0);
     }
 
     double run() {
@@ -265,6 +282,7 @@ class LocalSearch::Descent {
             if (delta >= -kGainEpsKm) return false;
             for (int node : touched) push(node);
             apply(tours_, move);
+            for (int r : rounds) ++version_[idx(r)];
             for (int r : rounds) {
                 cost_[idx(r)] += delta;
                 delta = 0;  // a two-round move books its whole delta once
@@ -282,7 +300,10 @@ class LocalSearch::Descent {
         double after = 0;
         for (int r : rounds) after += round_cost(r);
         if (after < before - kGainEpsKm) {
-            for (int r : rounds) cost_[idx(r)] = round_cost(r);
+            for (int r : rounds) {
+                cost_[idx(r)] = round_cost(r);
+                ++version_[idx(r)];
+            }
             for (int node : touched) push(node);
             return true;
         }
@@ -344,48 +365,81 @@ class LocalSearch::Descent {
     bool relocate(int u) {
         const int from = tours_.round_of_low(u);
         const double removed = removal_km(tours_, from, u);
-        RelocateLow best;
-        double best_delta = 0;
-        bool found = false;
-        for (int v : nb_.of(u)) {
-            for (int r = 0; r < tours_.rounds(); ++r) {
-                if (r == from || !tours_.contains(r, v)) continue;
-                for (int after : {v, tours_.prev(r, v)}) {
-                    const RelocateLow move{u, r, after};
-                    const double delta = removed + insertion_km(tours_, r, after, u, -1);
-                    if (limits_) {
-                        if (take(move, delta, {from, r}, {u, tours_.prev(from, u), tours_.next(from, u), after,
-                                                         tours_.next(r, after)}))
+        auto touched = [&](int r, int after) {
+            return std::array<int, 5>{u, tours_.prev(from, u), tours_.next(from, u), after, tours_.next(r, after)};
+        };
+        if (limits_) {
+            for (int v : nb_.of(u)) {
+                for (int r = 0; r < tours_.rounds(); ++r) {
+                    if (r == from || !tours_.contains(r, v)) continue;
+                    for (int after : {v, tours_.prev(r, v)}) {
+                        const RelocateLow move{u, r, after};
+                        const auto t = touched(r, after);
+                        if (take(move, removed + insertion_km(tours_, r, after, u, -1), {from, r},
+                                 {t[0], t[1], t[2], t[3], t[4]}))
                             return true;
-                    } else if (!found || delta < best_delta) {
-                        best = move;
-                        best_delta = delta;
-                        found = true;
                     }
                 }
             }
+            return false;
         }
-        if (!found) return false;
-        return take(best, best_delta, {from, best.to_round},
-                    {u, tours_.prev(from, u), tours_.next(from, u), best.after, tours_.next(best.to_round, best.after)});
+        RelocateLow best;
+        double best_delta = 0;
+        for (int r = 0; r < tours_.rounds(); ++r) {
+            if (r == from) continue;
+            const Slots& cached = slots(r, u);
+            if (cached.after[0] >= 0 && removed + cached.km[0] < best_delta) {
+                best = RelocateLow{u, r, cached.after[0]};
+                best_delta = removed + cached.km[0];
+            }
+        }
+        if (best_delta >= 0) return false;
+        const auto t = touched(best.to_round, best.after);
+        return take(best, best_delta, {from, best.to_round}, {t[0], t[1], t[2], t[3], t[4]});
     }
 
-    // Best slot for `node` in `round` once `gone` has left it: in gone's place or next
-    // to one of node's neighbours.
-    std::pair<int, double> best_slot(int round, int node, int gone) const {
+    // The three cheapest slots for `node` in `round` next to one of its neighbours,
+    // cached until the round changes (HGS's SWAP* keeps the same three).
+    const Slots& slots(int round, int node) {
+        Slots& cached = slots_[idx(round) * idx(in_.node_count()) + idx(node)];
+        if (cached.version == version_[idx(round)]) return cached;
+        cached = Slots{};
+        cached.version = version_[idx(round)];
+        for (int v : nb_.of(node)) {
+            if (v == node || !tours_.contains(round, v)) continue;
+            for (int after : {v, tours_.prev(round, v)}) {
+                if (after == node) continue;
+                const double km = insertion_km(tours_, round, after, node, -1);
+                int at = 3;
+                while (at > 0 && (cached.after[at - 1] < 0 || km < cached.km[at - 1])) --at;
+                bool seen = false;
+                for (int i = 0; i < 3; ++i) seen = seen || cached.after[i] == after;
+                if (at == 3 || seen) continue;
+                for (int i = 2; i > at; --i) {
+                    cached.after[i] = cached.after[i - 1];
+                    cached.km[i] = cached.km[i - 1];
+                }
+                cached.after[at] = after;
+                cached.km[at] = km;
+            }
+        }
+        return cached;
+    }
+
+    // Best slot for `node` in `round` once `gone` has left it: in gone's place or one
+    // of the cached slots that does not touch gone.
+    std::pair<int, double> best_slot(int round, int node, int gone) {
         int best_after = tours_.prev(round, gone);
         double best = insertion_km(tours_, round, best_after, node, gone);
-        for (int v : nb_.of(node)) {
-            if (v == gone || !tours_.contains(round, v)) continue;
-            int p = tours_.prev(round, v);
-            if (p == gone) p = tours_.prev(round, gone);
-            for (int after : {v, p}) {
-                const double km = insertion_km(tours_, round, after, node, gone);
-                if (km < best) {
-                    best = km;
-                    best_after = after;
-                }
+        const Slots& cached = slots(round, node);
+        for (int i = 0; i < 3; ++i) {
+            const int after = cached.after[i];
+            if (after < 0 || after == gone || tours_.next(round, after) == gone) continue;
+            if (cached.km[i] < best) {
+                best = cached.km[i];
+                best_after = after;
             }
+            break;  // sorted: the first usable one is the best
         }
         return {best_after, best};
     }
@@ -413,6 +467,8 @@ class LocalSearch::Descent {
     const Instance& in_;
     const Neighbours& nb_;
     Tours tours_;
+    std::vector<Slots> slots_;
+    std::vector<int> version_;  // per round, bumped by every accepted move
     bool limits_;
     // With limits, moves whose plain delta is below this are re-cut and judged.
     double screen_km_ = 0;
@@ -424,10 +480,10 @@ class LocalSearch::Descent {
 };
 
 LocalSearch::LocalSearch(const Instance& instance, int neighbour_count)
-    : instance_(instance), neighbours_(instance, neighbour_count) {}
+    : instance_(instance), neighbours_(instance, neighbour_count), limits_bind_(limits_bind(instance)) {}
 
 double LocalSearch::run(RoundOrders& orders, Rng& rng) {
-    Descent descent(instance_, neighbours_, orders, rng);
+    Descent descent(instance_, neighbours_, orders, limits_bind_, rng);
     const double km = descent.run();
     orders = descent.orders();
     return km;

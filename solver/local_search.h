@@ -35,8 +35,12 @@ class Tours {
     int rounds() const { return static_cast<int>(tour_.size()); }
     // Nodes in the round's closed tour, base included.
     int size(int round) const { return static_cast<int>(tour_[idx(round)].size()); }
-    // The node at a position; positions are taken modulo size (size(round) -> base).
-    int at(int round, int position) const;
+    // The node at a position in 0 .. 2 * size - 1, taken modulo size (size -> base).
+    int at(int round, int position) const {
+        const auto& tour = tour_[idx(round)];
+        const auto p = idx(position);
+        return tour[p < tour.size() ? p : p - tour.size()];
+    }
     // Position of node in round, -1 when absent; the base is always at 0.
     int position(int round, int node) const { return pos_[idx(round)][idx(node)]; }
     bool contains(int round, int node) const { return position(round, node) >= 0; }
@@ -134,6 +138,7 @@ class LocalSearch {
     class Descent;
     const Instance& instance_;
     Neighbours neighbours_;
+    bool limits_bind_ = false;
 };
 
 }  // namespace lookout::solver
