@@ -1,0 +1,21 @@
+#pragma once
+// KML 2.2 (OGC 07-147r2) view of a plan, for Google Earth and GIS tools.
+
+#include <string>
+
+#include "api/mission.h"
+#include "solver/forest.h"
+#include "solver/plan.h"
+
+namespace lookout::api {
+
+inline constexpr const char* kKmlContentType = "application/vnd.google-earth.kml+xml";
+
+// A <kml> document: the base station as a Point placemark, a Folder per round holding
+// one Placemark LineString per sortie (base -> stops -> base as lon,lat,alt tuples,
+// altitudeMode relativeToGround at options.alt_m, the base at 0), styled in the round's
+// colour of route.svg, and a Folder of the inspection points. Throws MissionNeedsWgs84
+// for a planar forest.
+std::string route_kml(const solver::Forest& forest, const solver::Plan& plan, const MissionOptions& options = {});
+
+}  // namespace lookout::api

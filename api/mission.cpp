@@ -1,0 +1,149 @@
+#include "api/mission.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+namespace lookout::api {
+namespace {
+
+using nlohmann::json;
+
+// MAVLink MAV_CMD and MAV_FRAME values.
+constexpr int kCmdNavWaypoint = 16;
+constexpr int kCmdReturnToLaunch = 20;
+constexpr int kCmdNavTakeoff = 22;
+constexpr int kFrameGlobal = 0;
+constexpr int kFrameGlobalRelativeAlt = 3;
+constexpr int kAltitudeModeRelative = 1;
+
+const solver::Sortie& find_sortie(const solver::Forest& forest, const solver::Plan& plan, int round, int sortie,
+                                  const char* what_file) {
+    if (forest.crs != solver::Crs::wgs84) throw MissionNeedsWgs84(forest, what_file);
+    if (round < 1 || round > static_cast<int>(plan.rounds.size()))
+        throw SortieNotFound("the plan has no round " + std::to_string(round) + " (rounds 1 to " +
+                             std::to_string(plan.rounds.size()) + ")");
+    const auto& sorties = plan.rounds[static_cast<std::size_t>(round - 1)].sorties;
+    if (sortie < 1 || sortie > static_cast<int>(sorties.size()))
+        throw SortieNotFound("round " + std::to_string(round) + " has no sortie " + std::to_string(sortie) +
+                             " (sorties 1 to " + std::to_string(sorties.size()) + ")");
+    return sorties[static_cast<std::size_t>(sortie - 1)];
+}
+
+solver::Coord stop_at(const solver::Forest& forest, int node) {
+    return forest.points[static_cast<std::size_t>(node - 1)].at;
+}
+
+// QGC writes NaN (no yaw change) as null; so do we.
+json simple_item(int jump_id, int command, std::vector<json> params, double alt_m) {
+    return {{"type", "SimpleItem"},
+            {"autoContinue", true},
+            {"command", command},
+            {"doJumpId", jump_id},
+            {"frame", kFrameGlobalRelativeAlt},
+            {"params", std::move(params)},
+            {"AMSLAltAboveTerrain", nullptr},
+            {"Altitude", alt_m},
+            {"AltitudeMode", kAltitudeModeRelative}};
+}
+
+std::string number(double value, const char* format = "%.8f") {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, format, value);
+    return buffer;
+}
+
+std::string wpl_line(int index, bool current, int frame, int command, solver::Coord at, double alt_m) {
+    std::string line = std::to_string(index);
+    for (const std::string& field : {std::string(current ? "1" : "0"), std::to_string(frame), std::to_string(command),
+                                     std::string("0"), std::string("0"), std::string("0"), std::string("0"),
+                                     number(at.y), number(at.x), number(alt_m, "%.2f"), std::string("1")}) {
+        line += '\t';
+        line += field;
+    }
+    line += '\n';
+    return line;
+}
+
+}  // namespace
+
+MissionNeedsWgs84::MissionNeedsWgs84(const solver::Forest& forest, const char* what_file)
+    : ValidationError(422, "Mission files need a wgs84 forest",
+                      {{"/crs", std::string(what_file) + " needs longitude and latitude, but forest '" + forest.name +
+                                    "' is planar (x, y in km); create it with \"crs\": \"wgs84\" to fly it"}}) {}
+
+MissionOptions parse_mission_query(std::optional<std::string_view> alt_m) {
+    MissionOptions options;
+    if (!alt_m) return options;
+    const std::string text(*alt_m);
+    char* end = nullptr;
+    const double value = text.empty() ? NAN : std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value))
+        throw ValidationError(400, "Invalid query parameter", {{"/alt_m", "must be a number of metres, not '" + text + "'"}});
+    if (!(value > 0 && value <= kMaxMissionAltM))
+        throw ValidationError(422, "Query parameter out of range",
+                              {{"/alt_m", "must be greater than 0 and at most " + number(kMaxMissionAltM, "%.0f") +
+                                              " metres above home"}});
+    options.alt_m = value;
+    return options;
+}
+
+json qgc_plan(const solver::Forest& forest, const solver::Plan& plan, int round, int sortie,
+              const MissionOptions& options) {
+    const solver::Sortie& flight = find_sortie(forest, plan, round, sortie, "A QGroundControl plan");
+    const double alt = options.alt_m;
+    json items = json::array();
+    int jump_id = 1;
+    // TAKEOFF params: pitch, -, -, yaw, lat, lon, alt.
+    items.push_back(simple_item(jump_id++, kCmdNavTakeoff, {0, 0, 0, nullptr, forest.base.y, forest.base.x, alt}, alt));
+    for (int node : flight.stops) {
+        const solver::Coord at = stop_at(forest, node);
+        // NAV_WAYPOINT params: hold s, acceptance radius m, pass radius m, yaw, lat, lon, alt.
+        items.push_back(simple_item(jump_id++, kCmdNavWaypoint, {0, 0, 0, nullptr, at.y, at.x, alt}, alt));
+    }
+    items.push_back(simple_item(jump_id++, kCmdReturnToLaunch, {0, 0, 0, 0, 0, 0, 0}, alt));
+    const double cruise = forest.uav.speed_kmh ? *forest.uav.speed_kmh / 3.6 : options.cruise_speed_ms;
+    return {
+        {"fileType", "Plan"},
+        {"version", 1},
+        {"groundStation", "Lookout"},
+        {"mission",
+         {{"version", 2},
+          {"firmwareType", options.firmware_type},
+          {"vehicleType", options.vehicle_type},
+          {"cruiseSpeed", cruise},
+          {"hoverSpeed", options.hover_speed_ms},
+          {"globalPlanAltitudeMode", kAltitudeModeRelative},
+          {"plannedHomePosition", {forest.base.y, forest.base.x, 0}},
+          {"items", std::move(items)}}},
+        {"geoFence", {{"circles", json::array()}, {"polygons", json::array()}, {"version", 2}}},
+        {"rallyPoints", {{"points", json::array()}, {"version", 2}}},
+    };
+}
+
+std::string qgc_waypoints(const solver::Forest& forest, const solver::Plan& plan, int round, int sortie,
+                          const MissionOptions& options) {
+    const solver::Sortie& flight = find_sortie(forest, plan, round, sortie, "A QGC WPL waypoint file");
+    std::string text = "QGC WPL 110\n";
+    int index = 0;
+    text += wpl_line(index++, true, kFrameGlobal, kCmdNavWaypoint, forest.base, 0);
+    text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavTakeoff, forest.base, options.alt_m);
+    for (int node : flight.stops)
+        text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavWaypoint, stop_at(forest, node), options.alt_m);
+    text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdReturnToLaunch, {0, 0}, 0);
+    return text;
+}
+
+std::string mission_file_name(const solver::Forest& forest, int round, int sortie, std::string_view extension) {
+    std::string name;
+    for (char c : forest.name) {
+        const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                          c == '_' || c == '-';
+        name += keep ? c : '-';
+    }
+    if (name.empty()) name = "forest";
+    return name + "-r" + std::to_string(round) + "-s" + std::to_string(sortie) + "." + std::string(extension);
+}
+
+}  // namespace lookout::api

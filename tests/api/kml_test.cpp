@@ -1,0 +1,71 @@
+#include "api/kml.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "tests/api/view_fixtures.h"
+
+namespace lookout::api {
+namespace {
+
+using testing::count_of;
+using testing::load_forest;
+using testing::parse_xml;
+using testing::simple_plan;
+
+TEST(Kml, OneLineStringPerSortieInAFolderPerRound) {
+    const solver::Forest forest = load_forest("bench/instances/wgs84-blackforest-s01.json");
+    const solver::Plan plan = simple_plan(forest);
+    const auto kml = parse_xml(route_kml(forest, plan), {"coordinates"});
+    if (!kml) GTEST_SKIP() << "python3 is not installed";
+    EXPECT_EQ((*kml)["root"], "kml");
+    EXPECT_EQ((*kml)["attrs"]["xmlns"], "http://www.opengis.net/kml/2.2");
+    std::size_t sorties = 0, stops = 0;
+    for (const auto& round : plan.rounds)
+        for (const auto& sortie : round.sorties) ++sorties, stops += sortie.stops.size();
+    EXPECT_EQ(count_of(*kml, "LineString"), static_cast<int>(sorties));
+    EXPECT_EQ(count_of(*kml, "Folder"), static_cast<int>(plan.rounds.size()) + 1);
+
+    // The first LineString: the first sortie, base -> stops -> base as lon,lat,alt.
+    const solver::Sortie& first = plan.rounds[0].sorties[0];
+    std::string line;
+    for (const auto& text : (*kml)["texts"]["coordinates"]) {
+        if (text.get<std::string>().find(' ') != std::string::npos) {
+            line = text;
+            break;
+        }
+    }
+    std::istringstream in(line);
+    std::vector<std::string> tuples;
+    for (std::string t; in >> t;) tuples.push_back(t);
+    ASSERT_EQ(tuples.size(), first.stops.size() + 2);
+    EXPECT_EQ(tuples.front(), "8.30000000,48.55000000,0.0");
+    EXPECT_EQ(tuples.back(), tuples.front());
+    const solver::Coord at = forest.points[static_cast<std::size_t>(first.stops[0] - 1)].at;
+    double lon = 0, lat = 0, alt = 0;
+    ASSERT_EQ(std::sscanf(tuples[1].c_str(), "%lf,%lf,%lf", &lon, &lat, &alt), 3);
+    EXPECT_NEAR(lon, at.x, 1e-8);
+    EXPECT_NEAR(lat, at.y, 1e-8);
+    EXPECT_EQ(alt, 60);
+}
+
+TEST(Kml, PlanarForestIsRefused) {
+    const solver::Forest forest = load_forest("bench/instances/case1-s01.json");
+    EXPECT_THROW(route_kml(forest, simple_plan(forest)), MissionNeedsWgs84);
+}
+
+TEST(Kml, NamesAreEscaped) {
+    solver::Forest forest = testing::tiny_planar_forest();
+    forest.crs = solver::Crs::wgs84;
+    forest.base = {8.3, 48.5};
+    for (auto& p : forest.points) p.at = {8.3 + p.at.x / 100, 48.5 + p.at.y / 100};
+    const std::string text = route_kml(forest, simple_plan(forest));
+    EXPECT_NE(text.find("L&lt;2&gt;"), std::string::npos);
+    const auto kml = parse_xml(text);
+    if (!kml) GTEST_SKIP() << "python3 is not installed";
+    EXPECT_EQ(count_of(*kml, "LineString"), 2);
+}
+
+}  // namespace
+}  // namespace lookout::api

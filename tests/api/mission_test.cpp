@@ -1,0 +1,160 @@
+#include "api/mission.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "tests/api/view_fixtures.h"
+
+namespace lookout::api {
+namespace {
+
+using testing::load_forest;
+using testing::simple_plan;
+
+struct Fixture {
+    solver::Forest forest = load_forest("bench/instances/wgs84-blackforest-s01.json");
+    solver::Plan plan = simple_plan(forest);
+};
+
+std::vector<std::string> split(const std::string& text, char separator) {
+    std::vector<std::string> parts;
+    std::string part;
+    std::istringstream in(text);
+    while (std::getline(in, part, separator)) parts.push_back(part);
+    return parts;
+}
+
+TEST(Mission, QgcPlanHasTheDocumentedStructure) {
+    const Fixture f;
+    ASSERT_GE(f.plan.rounds[0].sorties.size(), 2u) << "the fixture should need several sorties";
+    const json plan = json::parse(qgc_plan(f.forest, f.plan, 1, 2).dump());
+    EXPECT_EQ(plan["fileType"], "Plan");
+    EXPECT_EQ(plan["version"], 1);
+    const json& mission = plan["mission"];
+    EXPECT_EQ(mission["version"], 2);
+    EXPECT_TRUE(mission["firmwareType"].is_number_integer());
+    EXPECT_TRUE(mission["vehicleType"].is_number_integer());
+    EXPECT_DOUBLE_EQ(mission["cruiseSpeed"].get<double>(), 54 / 3.6);
+    EXPECT_TRUE(mission["hoverSpeed"].is_number());
+    EXPECT_EQ(mission["plannedHomePosition"], json::array({48.55, 8.3, 0}));
+    EXPECT_EQ(plan["geoFence"], json::parse(R"({"circles":[],"polygons":[],"version":2})"));
+    EXPECT_EQ(plan["rallyPoints"], json::parse(R"({"points":[],"version":2})"));
+
+    const solver::Sortie& sortie = f.plan.rounds[0].sorties[1];
+    const json& items = mission["items"];
+    ASSERT_EQ(items.size(), sortie.stops.size() + 2);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+        const json& item = items[i];
+        EXPECT_EQ(item["type"], "SimpleItem");
+        EXPECT_EQ(item["frame"], 3);
+        EXPECT_EQ(item["doJumpId"], i + 1);
+        EXPECT_EQ(item["params"].size(), 7u);
+        EXPECT_EQ(item["autoContinue"], true);
+        EXPECT_EQ(item["Altitude"], 60);
+        EXPECT_EQ(item["AltitudeMode"], 1);
+        EXPECT_TRUE(item.contains("AMSLAltAboveTerrain"));
+    }
+    EXPECT_EQ(items.front()["command"], 22);
+    EXPECT_EQ(items.back()["command"], 20);
+    // One waypoint per stop, in visiting order, at [lat, lon, alt] in params 5-7.
+    for (std::size_t k = 0; k < sortie.stops.size(); ++k) {
+        const json& item = items[k + 1];
+        const solver::Coord at = f.forest.points[static_cast<std::size_t>(sortie.stops[k] - 1)].at;
+        EXPECT_EQ(item["command"], 16);
+        EXPECT_EQ(item["params"][4], at.y);
+        EXPECT_EQ(item["params"][5], at.x);
+        EXPECT_EQ(item["params"][6], 60);
+    }
+}
+
+TEST(Mission, AltitudeAndUnknownSpeed) {
+    Fixture f;
+    f.forest.uav.speed_kmh.reset();
+    const json plan = qgc_plan(f.forest, f.plan, 2, 1, parse_mission_query("35.5"));
+    EXPECT_EQ(plan["mission"]["cruiseSpeed"], MissionOptions{}.cruise_speed_ms);
+    for (const json& item : plan["mission"]["items"]) EXPECT_EQ(item["Altitude"], 35.5);
+    EXPECT_EQ(plan["mission"]["items"][1]["params"][6], 35.5);
+}
+
+TEST(Mission, WaypointsFileIsQgcWpl110WithHomeFirst) {
+    const Fixture f;
+    const solver::Sortie& sortie = f.plan.rounds[0].sorties[0];
+    const std::vector<std::string> lines = split(qgc_waypoints(f.forest, f.plan, 1, 1), '\n');
+    ASSERT_EQ(lines.size(), sortie.stops.size() + 4);  // header, home, takeoff, stops, RTL
+    EXPECT_EQ(lines[0], "QGC WPL 110");
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+        const auto fields = split(lines[i], '\t');
+        ASSERT_EQ(fields.size(), 12u) << lines[i];
+        EXPECT_EQ(fields[0], std::to_string(i - 1));
+        EXPECT_EQ(fields[1], i == 1 ? "1" : "0");
+        EXPECT_EQ(fields[11], "1");
+    }
+    const auto home = split(lines[1], '\t');
+    EXPECT_EQ(home[2], "0");
+    EXPECT_EQ(home[3], "16");
+    EXPECT_DOUBLE_EQ(std::stod(home[8]), 48.55);
+    EXPECT_DOUBLE_EQ(std::stod(home[9]), 8.3);
+    EXPECT_EQ(split(lines[2], '\t')[3], "22");
+    EXPECT_EQ(split(lines.back(), '\t')[3], "20");
+    for (std::size_t k = 0; k < sortie.stops.size(); ++k) {
+        const auto fields = split(lines[k + 3], '\t');
+        const solver::Coord at = f.forest.points[static_cast<std::size_t>(sortie.stops[k] - 1)].at;
+        EXPECT_EQ(fields[2], "3");
+        EXPECT_EQ(fields[3], "16");
+        EXPECT_NEAR(std::stod(fields[8]), at.y, 1e-8);
+        EXPECT_NEAR(std::stod(fields[9]), at.x, 1e-8);
+        EXPECT_DOUBLE_EQ(std::stod(fields[10]), 60);
+    }
+}
+
+TEST(Mission, PlanarForestIs422WithAReason) {
+    const solver::Forest forest = load_forest("bench/instances/case1-s01.json");
+    const solver::Plan plan = simple_plan(forest);
+    try {
+        qgc_plan(forest, plan, 1, 1);
+        FAIL();
+    } catch (const MissionNeedsWgs84& e) {
+        EXPECT_EQ(e.status(), 422);
+        EXPECT_NE(e.errors().at(0).detail.find("planar"), std::string::npos);
+    }
+    EXPECT_THROW(qgc_waypoints(forest, plan, 1, 1), ValidationError);
+}
+
+TEST(Mission, MissingRoundOrSortieIsNotFound) {
+    const Fixture f;
+    EXPECT_THROW(qgc_plan(f.forest, f.plan, 0, 1), SortieNotFound);
+    EXPECT_THROW(qgc_plan(f.forest, f.plan, 3, 1), SortieNotFound);
+    EXPECT_THROW(qgc_waypoints(f.forest, f.plan, 1, 99), SortieNotFound);
+}
+
+TEST(Mission, AltitudeQueryIsChecked) {
+    EXPECT_EQ(parse_mission_query(std::nullopt).alt_m, 60);
+    EXPECT_EQ(parse_mission_query("120").alt_m, 120);
+    for (const char* bad : {"", "abc", "12m", "nan", "inf"}) {
+        try {
+            parse_mission_query(bad);
+            FAIL() << bad;
+        } catch (const ValidationError& e) {
+            EXPECT_EQ(e.status(), 400) << bad;
+            EXPECT_EQ(e.errors().at(0).pointer, "/alt_m");
+        }
+    }
+    for (const char* out_of_range : {"0", "-5", "1000.5"}) {
+        try {
+            parse_mission_query(out_of_range);
+            FAIL() << out_of_range;
+        } catch (const ValidationError& e) {
+            EXPECT_EQ(e.status(), 422) << out_of_range;
+        }
+    }
+}
+
+TEST(Mission, FileNamesAreSafe) {
+    solver::Forest forest;
+    forest.name = "Schwarz wald/../x";
+    EXPECT_EQ(mission_file_name(forest, 1, 2, "plan"), "Schwarz-wald-..-x-r1-s2.plan");
+}
+
+}  // namespace
+}  // namespace lookout::api
