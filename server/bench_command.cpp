@@ -25,11 +25,11 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage =
-    "usage: lookout bench FILES_OR_DIR... [--runs 50] [--population P] [--generations G]\n"
+    "usage: lookout bench FILES_OR_DIR... [--runs 50] [--population 20] [--generations 1000]\n"
     "                     [--algorithms ga,msga-mutation,msga-crossover,msga,memetic]\n"
     "                     [--best-known FILE] [--json OUT] [--time-limit SECONDS]\n"
-    "A directory stands for its *.json forests (best_known.json excluded). Population and\n"
-    "generations default to each algorithm's own (20 and 1000 for ga and the msga family).\n"
+    "A directory stands for its *.json forests (best_known.json excluded). Every algorithm\n"
+    "gets the same population and generations: the paper's protocol (Sec. 4) by default.\n"
     "Without --best-known, best_known.json is looked up beside each forest and one level up.\n";
 
 constexpr const char* kDefaultAlgorithms = "ga,msga-mutation,msga-crossover,msga,memetic";
@@ -40,8 +40,11 @@ constexpr double kSignificance = 0.05;
 struct BenchOptions {
     std::vector<fs::path> forests;
     std::vector<solver::Algorithm> algorithms;
+    // The paper's protocol (Sec. 4): population 20, 1000 generations, 50 runs, for
+    // every algorithm alike.
     int runs = 50;
-    std::optional<int> population, generations;
+    int population = 20;
+    int generations = 1000;
     std::optional<std::chrono::milliseconds> time_limit;
     std::optional<fs::path> best_known, json;
 };
@@ -134,9 +137,8 @@ BenchOptions parse_options(const CliArgs& args) {
     options.forests = forest_files(args.positional());
     options.algorithms = parse_algorithms(args.text("algorithms").value_or(kDefaultAlgorithms));
     options.runs = static_cast<int>(args.integer("runs", 1, 100000).value_or(50));
-    if (auto population = args.integer("population", 2, 100000)) options.population = static_cast<int>(*population);
-    if (auto generations = args.integer("generations", 1, 10000000))
-        options.generations = static_cast<int>(*generations);
+    options.population = static_cast<int>(args.integer("population", 2, 100000).value_or(20));
+    options.generations = static_cast<int>(args.integer("generations", 1, 10000000).value_or(1000));
     if (auto seconds = args.number("time-limit", 0.001, 1e6))
         options.time_limit = std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(*seconds * 1000)));
     if (auto path = args.text("best-known")) options.best_known = fs::path(*path);

@@ -1,5 +1,5 @@
 #pragma once
-// `lookout bench FILES_OR_DIR... [--runs 50] [--population P] [--generations G]
+// `lookout bench FILES_OR_DIR... [--runs 50] [--population 20] [--generations 1000]
 //  [--algorithms LIST] [--best-known FILE] [--json OUT] [--time-limit SECONDS]`:
 // the paper's protocol (Sec. 4: N seeded runs per algorithm, Tables 4, 5 and 7) over
 // forest documents.
@@ -15,8 +15,8 @@ namespace lookout::server {
 // memetic), runs seeds 1..N and prints a Markdown table on `out`: mean, best, worst and
 // sample standard deviation of the total km, mean ms per run, gaps to the best known
 // total, and Welch's t-test against msga; then the MSGA/GA mean ratio. --json OUT also
-// writes every row as JSON. Population and generations default to each algorithm's own
-// (20 and 1000 for the paper's algorithms). Returns 0; 2 with a message on `err` for
+// writes every row as JSON. Every algorithm runs with the same population and generations
+// (default 20 and 1000, the paper's protocol). Returns 0; 2 with a message on `err` for
 // bad arguments or a forest that cannot be read; 1 when an algorithm refused a forest.
 int run_bench_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
