@@ -12,8 +12,8 @@ namespace lookout::solver {
 namespace {
 
 // The traditional GA's fixed rates. Paper §4 does not give them: read as pc = 0.9 and
-// pm = 0.1 per child (READING.md item 5), because they are the textbook values and the
-// paper's MSGA/GA ratios are reproduced with them.
+// pm = 0.1 per child (READING.md item 5), because they are common textbook values and
+// give MSGA/GA ratios near the reference reading's (0.95 / 0.81 / 0.68 on case 1-3).
 constexpr double kCrossoverChance = 0.9;
 constexpr double kMutationChance = 0.1;
 
