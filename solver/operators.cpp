@@ -71,24 +71,23 @@ Chromosome cut_point_child(const Instance& instance,
             seen[key(r, head[r][i])] = 1;
         }
     }
-    auto take_tail = [&](std::size_t from, std::size_t to) {
-        std::size_t pos = 0;
-        for (std::size_t r = 0; r < rounds; ++r) {
-            for (int node : tail[r]) {
-                if (pos >= from && pos < to) {
-                    char& mark = seen[key(r, node)];
-                    if (!mark) {
-                        child[r].push_back(node);
-                        mark = 1;
-                    }
-                }
-                ++pos;
-            }
-        }
-    };
+    // Tail genes from position `cut` to the end, then wrapping to the start.
     const std::size_t genes = gene_count(tail);
-    take_tail(cut, genes);
-    take_tail(0, cut);
+    Locus at = locate(tail, cut);
+    for (std::size_t taken = 0; taken < genes; ++taken) {
+        const int node = tail[at.round][at.index];
+        char& mark = seen[key(at.round, node)];
+        if (!mark) {
+            child[at.round].push_back(node);
+            mark = 1;
+        }
+        ++at.index;
+        while (at.index == tail[at.round].size()) {  // skips empty rounds too
+            at.index = 0;
+            at.round = (at.round + 1) % rounds;
+            if (taken + 1 == genes) break;
+        }
+    }
     return child;
 }
 
