@@ -116,6 +116,13 @@ Job JobStore::get(JobId id) {
     return read_job(query, true);
 }
 
+std::optional<JobId> JobStore::find_by_idempotency_key(ForestId forest, std::string_view key) {
+    Statement query(connection_, "SELECT id FROM plans WHERE forest_id = ? AND idempotency_key = ?");
+    query.bind(1, raw(forest)).bind(2, key);
+    if (!query.step()) return std::nullopt;
+    return JobId{query.column_int64(0)};
+}
+
 Page<Job> JobStore::list(const JobFilter& filter) {
     // NULL parameters switch a filter off, so one prepared statement serves every mix.
     Statement query(connection_, "SELECT " + std::string(kJobColumns) +

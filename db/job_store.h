@@ -76,7 +76,7 @@ struct RouteStop {
 // How a run ended, written by finish() in one transaction.
 struct JobOutcome {
     JobStatus status = JobStatus::succeeded;  // succeeded or cancelled
-    std::string result_json;
+    std::optional<std::string> result_json;  // absent when a stop came before any plan
     bool partial = false;
     std::vector<RouteStop> routes;
     std::vector<double> best_km_per_generation;
@@ -115,6 +115,8 @@ class JobStore {
     // asked for something else.
     CreatedJob create(const NewJob& job);
     Job get(JobId id);
+    // The job an earlier request with this idempotency key created for the forest.
+    std::optional<JobId> find_by_idempotency_key(ForestId forest, std::string_view key);
     // Jobs in id order (oldest first) after filter.cursor, at most filter.limit.
     Page<Job> list(const JobFilter& filter);
     int count_queued();

@@ -13,3 +13,12 @@ endif()
 add_executable(lookout main.cpp)
 target_link_libraries(lookout PRIVATE lookout_server lookout_options)
 set_target_properties(lookout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# openapi.yaml compiled into the binary (server/build_info.h), regenerated when it changes.
+set(LOOKOUT_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_command(OUTPUT ${LOOKOUT_BUILD_INFO}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/openapi.yaml -DOUTPUT=${LOOKOUT_BUILD_INFO}
+            -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
+    DEPENDS ${PROJECT_SOURCE_DIR}/openapi.yaml ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
+    COMMENT "Embedding openapi.yaml")
+target_sources(lookout_server PRIVATE ${LOOKOUT_BUILD_INFO})

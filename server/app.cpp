@@ -1,0 +1,152 @@
+#include "server/app.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <random>
+#include <stdexcept>
+
+#include "db/job_store.h"
+#include "db/migrations.h"
+#include "server/build_info.h"
+#include "server/error_mapping.h"
+#include "server/errors.h"
+#include "server/http_support.h"
+#include "server/job_queue.h"
+#include "server/routes.h"
+#include "server/thread_connections.h"
+
+namespace lookout::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// When the request on this thread reached routing; httplib serves a request on one
+// thread from routing to logging, so a thread-local is enough to time it.
+thread_local Clock::time_point request_started;
+thread_local bool request_timed = false;
+
+std::string lease_owner() {
+    std::random_device entropy;
+    return "pid" + std::to_string(::getpid()) + "-" + std::to_string(entropy());
+}
+
+bool contains_token(const std::string& header, const char* token) {
+    std::string lower = header;
+    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return lower.find(token) != std::string::npos;
+}
+
+}  // namespace
+
+App::App(Config config) : config_(std::move(config)) {}
+
+App::~App() { stop(); }
+
+void App::configure_http() {
+    auto& http = *http_;
+    const auto threads = static_cast<std::size_t>(config_.http_threads);
+    http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+    http.set_read_timeout(config_.read_timeout_s, 0);
+    http.set_write_timeout(config_.write_timeout_s, 0);
+    http.set_keep_alive_timeout(config_.keep_alive_timeout_s);
+    http.set_keep_alive_max_count(1000);
+    http.set_payload_max_length(config_.max_body_bytes);
+
+    // Refuse bodies we will not read before httplib reads them: chunked bodies slip past
+    // the payload limit, compressed ones can expand without bound (issue 5).
+    const std::size_t max_body = config_.max_body_bytes;
+    http.set_pre_routing_handler([max_body](const httplib::Request& request, httplib::Response&) {
+        request_started = Clock::now();
+        request_timed = true;
+        if (request.has_header("Transfer-Encoding") &&
+            contains_token(request.get_header_value("Transfer-Encoding"), "chunked"))
+            throw LengthRequired("chunked request bodies are not accepted; send Content-Length");
+        if (request.has_header("Content-Encoding") &&
+            !contains_token(request.get_header_value("Content-Encoding"), "identity"))
+            throw UnsupportedMediaType("Content-Encoding '" + request.get_header_value("Content-Encoding") +
+                                       "' is not accepted; send the body uncompressed");
+        if (request.get_header_value<std::uint64_t>("Content-Length") > max_body)
+            throw PayloadTooLarge("the request body is larger than " + std::to_string(max_body) + " bytes");
+        return httplib::Server::HandlerResponse::Unhandled;
+    });
+    install_error_mapping(http);
+    http.set_logger([](const httplib::Request& request, const httplib::Response& response) {
+        const double ms =
+            request_timed ? std::chrono::duration<double, std::milli>(Clock::now() - request_started).count() : 0.0;
+        request_timed = false;
+        spdlog::info("{} {} {} {:.1f}ms", request.method, request.path, response.status, ms);
+    });
+    register_routes(http, *context_);
+}
+
+void App::start() {
+    std::lock_guard lock(stop_mutex_);
+    if (started_) throw std::logic_error("App::start called twice");
+    started_ = true;
+    spdlog::set_level(spdlog::level::from_str(config_.log_level));
+    // httplib writes with send() flags 0: a client that hangs up mid-response would
+    // otherwise kill the process with SIGPIPE.
+    std::signal(SIGPIPE, SIG_IGN);
+    spdlog::info("lookout {} starting: {}", version(), describe(config_));
+
+    {
+        db::Connection connection(config_.db_path);
+        db::migrate(connection);
+        const auto counts = db::JobStore(connection).requeue_running(config_.max_attempts);
+        if (counts.requeued || counts.failed || counts.cancelled)
+            spdlog::warn("plans left running by an earlier process: {} queued again, {} failed after {} attempts, "
+                         "{} cancelled",
+                         counts.requeued, counts.failed, config_.max_attempts, counts.cancelled);
+        const int queued = db::JobStore(connection).count_queued();
+        if (queued > 0) spdlog::info("{} plans queued from before", queued);
+    }
+
+    connections_ = std::make_unique<ThreadConnections>(config_.db_path);
+    queue_ = std::make_unique<JobQueue>(JobQueueOptions{config_.db_path, config_.workers,
+                                                        std::chrono::milliseconds(config_.progress_interval_ms),
+                                                        std::chrono::milliseconds(config_.lease_ms), lease_owner()});
+    context_ = std::make_unique<RouteContext>(RouteContext{config_, *connections_, *queue_});
+    http_ = std::make_unique<httplib::Server>();
+    configure_http();
+
+    if (config_.port == 0) {
+        port_ = http_->bind_to_any_port(config_.host);
+        if (port_ < 0) throw std::runtime_error("cannot bind " + config_.host + " to any port");
+    } else {
+        if (!http_->bind_to_port(config_.host, config_.port))
+            throw std::runtime_error("cannot bind " + config_.host + ":" + std::to_string(config_.port));
+        port_ = config_.port;
+    }
+    queue_->start();
+
+    std::promise<void> done;
+    listening_done_ = done.get_future().share();
+    listener_ = std::thread([this, done = std::move(done)]() mutable {
+        if (!http_->listen_after_bind()) spdlog::error("the HTTP server stopped with an error");
+        done.set_value();
+    });
+    // 0.11.4 has no wait_until_ready: poll until the accept loop runs, so that a stop()
+    // right after start() cannot miss it.
+    while (!http_->is_running() && listening_done_.wait_for(std::chrono::milliseconds(1)) != std::future_status::ready) {
+    }
+    spdlog::info("listening on http://{}:{} with {} workers", config_.host, port_, config_.workers);
+}
+
+void App::stop(std::chrono::milliseconds grace) {
+    std::lock_guard lock(stop_mutex_);
+    if (!started_ || stopped_) return;
+    stopped_ = true;
+    spdlog::info("stopping: no new requests, running plans get {} ms", grace.count());
+    if (http_) http_->stop();
+    if (listener_.joinable()) listener_.join();
+    if (queue_) queue_->stop(grace);
+    spdlog::info("stopped");
+}
+
+void App::wait() {
+    if (listening_done_.valid()) listening_done_.wait();
+}
+
+}  // namespace lookout::server

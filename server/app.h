@@ -1,0 +1,62 @@
+#pragma once
+// The service: Config, the database, the worker pool and the HTTP server, started and
+// stopped as one. `lookout serve` runs one; the tests run many on loopback ports.
+
+#include <chrono>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "server/config.h"
+
+namespace httplib {
+class Server;
+}  // namespace httplib
+
+namespace lookout::server {
+
+class JobQueue;
+class ThreadConnections;
+struct RouteContext;
+
+class App {
+  public:
+    explicit App(Config config);
+    // stop() with no grace.
+    ~App();
+    App(const App&) = delete;
+    App& operator=(const App&) = delete;
+
+    // Migrates the database, re-queues jobs a dead process left running, starts the
+    // workers, binds (port 0: any free port) and listens on a thread of its own.
+    // Returns once requests are being served. Throws when the database cannot be
+    // opened or the port cannot be bound.
+    void start();
+    // Stops accepting requests, then stops the workers: running jobs get up to `grace`
+    // to finish, the rest go back to queued. Idempotent; any thread but a handler's.
+    void stop(std::chrono::milliseconds grace = std::chrono::milliseconds{0});
+    // Blocks until the HTTP server has stopped (after stop(), or a listen failure).
+    void wait();
+
+    // The bound port (the chosen one when Config::port was 0).
+    int port() const { return port_; }
+    const Config& config() const { return config_; }
+
+  private:
+    void configure_http();
+
+    Config config_;
+    std::unique_ptr<ThreadConnections> connections_;
+    std::unique_ptr<JobQueue> queue_;
+    std::unique_ptr<RouteContext> context_;
+    std::unique_ptr<httplib::Server> http_;
+    std::thread listener_;
+    std::shared_future<void> listening_done_;
+    std::mutex stop_mutex_;
+    bool started_ = false;
+    bool stopped_ = false;
+    int port_ = 0;
+};
+
+}  // namespace lookout::server

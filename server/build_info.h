@@ -1,0 +1,12 @@
+#pragma once
+// Facts fixed at build time: the version and openapi.yaml, compiled in so the binary
+// serves its contract without files beside it.
+
+#include <string_view>
+
+namespace lookout::server {
+
+std::string_view version();
+std::string_view openapi_yaml();
+
+}  // namespace lookout::server

@@ -1,0 +1,105 @@
+#include "server/documents.h"
+
+#include "api/forest_json.h"
+
+namespace lookout::server {
+namespace {
+
+using nlohmann::json;
+
+json optional_text(const std::optional<std::string>& value) { return value ? json(*value) : json(nullptr); }
+
+std::string plan_path(const db::Job& job) { return "/v1/plans/" + std::to_string(db::raw(job.id)); }
+
+// The stored options are the normalised plan request (api::to_json(PlanRequest)); the
+// algorithm and seed are shown at the top level, the rest under "options".
+json options_of(const db::Job& job) {
+    json stored = json::parse(job.options_json, nullptr, false);
+    json options = json::object();
+    if (!stored.is_object()) return options;
+    for (const char* key : {"population", "generations", "time_limit_s"})
+        options[key] = stored.contains(key) ? stored[key] : json(nullptr);
+    return options;
+}
+
+}  // namespace
+
+json forest_document(const db::StoredForest& stored) {
+    json document = {{"id", db::raw(stored.id)}};
+    document.update(api::to_json(stored.forest));
+    auto& points = document["points"];
+    for (std::size_t i = 0; i < points.size() && i < stored.point_ids.size(); ++i) {
+        json point = {{"id", db::raw(stored.point_ids[i])}};
+        point.update(points[i]);
+        points[i] = std::move(point);
+    }
+    document["created_at"] = stored.created_at;
+    document["updated_at"] = stored.updated_at;
+    return document;
+}
+
+json forest_summary(const db::ForestSummary& summary) {
+    return {{"id", db::raw(summary.id)},
+            {"name", summary.name},
+            {"crs", solver::to_string(summary.crs)},
+            {"rounds", summary.rounds},
+            {"point_count", summary.point_count},
+            {"created_at", summary.created_at},
+            {"updated_at", summary.updated_at},
+            {"links", {{"self", "/v1/forests/" + std::to_string(db::raw(summary.id))}}}};
+}
+
+json point_document(const db::StoredPoint& point, solver::Crs crs) {
+    json document = {{"id", db::raw(point.id)}, {"forest_id", db::raw(point.forest_id)}};
+    document.update(api::to_json(point.point, crs));
+    return document;
+}
+
+json job_summary(const db::Job& job) {
+    json progress = {{"generation", job.progress.generation},
+                     {"generations", job.progress.generations},
+                     {"best_km", job.progress.best_km ? json(*job.progress.best_km) : json(nullptr)},
+                     {"percent", job.progress.percent}};
+    const std::string self = plan_path(job);
+    return {{"id", db::raw(job.id)},
+            {"forest_id", db::raw(job.forest_id)},
+            {"status", db::to_string(job.status)},
+            {"algorithm", job.algorithm},
+            {"seed", job.seed},
+            {"options", options_of(job)},
+            {"progress", std::move(progress)},
+            {"created_at", job.created_at},
+            {"started_at", optional_text(job.started_at)},
+            {"finished_at", optional_text(job.finished_at)},
+            {"error", optional_text(job.error)},
+            {"partial", job.partial},
+            {"cancel_requested", job.cancel_requested},
+            {"attempts", job.attempts},
+            {"links",
+             {{"self", self},
+              {"forest", "/v1/forests/" + std::to_string(db::raw(job.forest_id))},
+              {"geojson", self + "/geojson"},
+              {"convergence", self + "/convergence"}}}};
+}
+
+std::string job_document(const db::Job& job) {
+    std::string text = job_summary(job).dump();
+    if (job.result_json && !job.result_json->empty()) {
+        // The stored result is our own dump of a JSON object: splice it in as is.
+        text.pop_back();
+        text += R"(,"result":)";
+        text += *job.result_json;
+        text += '}';
+    } else {
+        text.pop_back();
+        text += R"(,"result":null})";
+    }
+    return text;
+}
+
+json page_document(json items, const std::optional<std::int64_t>& next_cursor) {
+    return {{"items", std::move(items)},
+            {"next_cursor", next_cursor ? json(std::to_string(*next_cursor)) : json(nullptr)}};
+}
+
+}  // namespace lookout::server

@@ -1,0 +1,31 @@
+#pragma once
+// JSON documents of stored resources: what the db layer holds plus ids, timestamps and
+// links. The forest, plan and GeoJSON bodies themselves come from api/.
+// (Candidates for api/ once api may depend on db; see the report to the lead.)
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "db/forest_store.h"
+#include "db/job_store.h"
+
+namespace lookout::server {
+
+// The forest document (api::to_json) with id, created_at, updated_at and each point's id.
+nlohmann::json forest_document(const db::StoredForest& stored);
+// A row of GET /v1/forests: id, name, crs, rounds, point_count, timestamps.
+nlohmann::json forest_summary(const db::ForestSummary& summary);
+// A point with its id and forest_id; coordinates as the forest's crs names them.
+nlohmann::json point_document(const db::StoredPoint& point, solver::Crs crs);
+
+// The plan resource: id, forest_id, status, algorithm, seed, options, progress,
+// timestamps, error, partial, attempts, links, and `result` (the plan document, spliced
+// in as stored, without a re-parse) when there is one.
+std::string job_document(const db::Job& job);
+// The same without `result`, for lists.
+nlohmann::json job_summary(const db::Job& job);
+
+// {"items": [...], "next_cursor": "17" | null}; cursors are opaque strings to clients.
+nlohmann::json page_document(nlohmann::json items, const std::optional<std::int64_t>& next_cursor);
+
+}  // namespace lookout::server

@@ -1,0 +1,137 @@
+#include "server/error_mapping.h"
+
+#include <spdlog/spdlog.h>
+
+#include "db/sqlite.h"
+#include "server/errors.h"
+#include "server/http_support.h"
+#include "solver/instance.h"
+
+namespace lookout::server {
+namespace {
+
+const char* title_of(int status) {
+    switch (status) {
+    case 400: return "Bad Request";
+    case 401: return "Unauthorized";
+    case 403: return "Forbidden";
+    case 404: return "Not Found";
+    case 405: return "Method Not Allowed";
+    case 408: return "Request Timeout";
+    case 409: return "Conflict";
+    case 411: return "Length Required";
+    case 413: return "Content Too Large";
+    case 414: return "URI Too Long";
+    case 415: return "Unsupported Media Type";
+    case 416: return "Range Not Satisfiable";
+    case 422: return "Unprocessable Content";
+    case 429: return "Too Many Requests";
+    case 431: return "Request Header Fields Too Large";
+    case 500: return "Internal Server Error";
+    case 501: return "Not Implemented";
+    case 503: return "Service Unavailable";
+    default: return status < 500 ? "Client Error" : "Server Error";
+    }
+}
+
+MappedError plain(int status, std::string detail) {
+    return {api::Problem{status, title_of(status), std::move(detail), {}}, {}};
+}
+
+}  // namespace
+
+api::Problem problem_for_status(int status) {
+    api::Problem problem{status, title_of(status), "", {}};
+    switch (status) {
+    case 400: problem.detail = "the request could not be read"; break;
+    case 404: problem.detail = "no resource at this path"; break;
+    case 413: problem.detail = "the request body is larger than this server accepts"; break;
+    default: break;
+    }
+    return problem;
+}
+
+MappedError map_exception(std::exception_ptr error, bool* internal) {
+    if (internal) *internal = false;
+    try {
+        std::rethrow_exception(error);
+    } catch (const api::ValidationError& e) {
+        return {api::to_problem(e), {}};
+    } catch (const solver::InfeasibleInstance& e) {
+        MappedError mapped = plain(422, e.what());
+        mapped.problem.title = "Forest cannot be planned";
+        mapped.problem.errors.push_back({e.field(), e.what()});
+        return mapped;
+    } catch (const db::NotFound& e) {
+        return plain(404, std::string(e.what()) + " does not exist");
+    } catch (const db::Conflict& e) {
+        MappedError mapped = plain(409, e.what());
+        if (!e.pointer().empty()) mapped.problem.errors.push_back({e.pointer(), e.what()});
+        return mapped;
+    } catch (const db::Error& e) {
+        if (e.is_busy()) {
+            MappedError mapped = plain(503, "the database is busy; retry shortly");
+            mapped.headers.emplace_back("Retry-After", "1");
+            return mapped;
+        }
+        if (internal) *internal = true;
+        return plain(500, "the server could not complete the request");
+    } catch (const MethodNotAllowed& e) {
+        MappedError mapped = plain(405, "this path takes " + e.allow());
+        mapped.headers.emplace_back("Allow", e.allow());
+        return mapped;
+    } catch (const UnsupportedMediaType& e) {
+        return plain(415, e.what());
+    } catch (const PayloadTooLarge& e) {
+        return plain(413, e.what());
+    } catch (const LengthRequired& e) {
+        return plain(411, e.what());
+    } catch (const BadQueryParameter& e) {
+        return plain(400, e.what());
+    } catch (const QueueFull& e) {
+        MappedError mapped = plain(503, e.what());
+        mapped.headers.emplace_back("Retry-After", std::to_string(e.retry_after_s()));
+        return mapped;
+    } catch (...) {
+        // Anything else is our bug; its text (a file name, an SQL statement, a JSON
+        // library message) stays in the log.
+        if (internal) *internal = true;
+        return plain(500, "the server could not complete the request");
+    }
+}
+
+void send_problem(httplib::Response& response, const MappedError& error) {
+    response.status = error.problem.status;
+    for (const auto& [name, value] : error.headers) response.set_header(name, value);
+    response.set_content(api::to_json(error.problem).dump(), api::kProblemContentType);
+}
+
+void install_error_mapping(httplib::Server& server) {
+    server.set_exception_handler([](const httplib::Request& request, httplib::Response& response,
+                                    std::exception_ptr error) {
+        bool internal = false;
+        const MappedError mapped = map_exception(error, &internal);
+        if (internal) {
+            std::string what = "unknown exception";
+            try {
+                std::rethrow_exception(error);
+            } catch (const std::exception& e) {
+                what = e.what();
+            } catch (...) {
+            }
+            spdlog::error("{} {}: internal error: {}", request.method, request.path, what);
+        }
+        // A handler may have set headers before throwing; none of them belong here.
+        response.headers.clear();
+        send_problem(response, mapped);
+    });
+    // httplib's own errors (no route, unreadable request, body too large) and handlers
+    // that set a status without a body.
+    server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& response) {
+        if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        send_problem(response, {problem_for_status(response.status), {}});
+        return httplib::Server::HandlerResponse::Handled;
+    }));
+}
+
+}  // namespace lookout::server

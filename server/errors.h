@@ -1,0 +1,56 @@
+#pragma once
+// Errors the HTTP layer itself raises. Like every other exception they become a
+// response only in error_mapping.cpp.
+
+#include <stdexcept>
+#include <string>
+
+namespace lookout::server {
+
+// The path is known but not for this method; allow lists the methods it takes.
+class MethodNotAllowed : public std::runtime_error {
+  public:
+    explicit MethodNotAllowed(std::string allow)
+        : std::runtime_error("method not allowed"), allow_(std::move(allow)) {}
+    const std::string& allow() const noexcept { return allow_; }
+
+  private:
+    std::string allow_;
+};
+
+// The body's Content-Type (or Content-Encoding) is not one this route reads.
+class UnsupportedMediaType : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+// The body is larger than the configured limit.
+class PayloadTooLarge : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+// A body without Content-Length (chunked transfer), which we refuse before reading.
+class LengthRequired : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+// A query parameter is malformed; the message names it.
+class BadQueryParameter : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+// Too many plans are queued; the client should retry after retry_after_s seconds.
+class QueueFull : public std::runtime_error {
+  public:
+    QueueFull(const std::string& message, int retry_after_s)
+        : std::runtime_error(message), retry_after_s_(retry_after_s) {}
+    int retry_after_s() const noexcept { return retry_after_s_; }
+
+  private:
+    int retry_after_s_;
+};
+
+}  // namespace lookout::server

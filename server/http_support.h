@@ -1,0 +1,46 @@
+#pragma once
+// Helpers the route handlers share: ids from the path, query parameters, content types
+// and JSON responses. Included only by the server/*.cpp files that handle requests.
+
+// Eigen before httplib.h: httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen
+// headers included after it (solver/instance.h).
+#include <Eigen/Core>
+#include <httplib.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "db/ids.h"
+#include "server/routes.h"
+
+namespace lookout::server {
+
+using Handler = void (*)(RouteContext&, const httplib::Request&, httplib::Response&);
+
+// The n-th captured id of the path (1-based). A number too large for an id is no row:
+// NotFound naming `what` ("forest").
+std::int64_t path_id(const httplib::Request& request, std::size_t index, const char* what);
+inline db::ForestId forest_id(const httplib::Request& request) {
+    return db::ForestId{path_id(request, 1, "forest")};
+}
+
+// ?limit= (default 50, 1..200) and ?cursor= (an opaque token from next_cursor).
+int query_limit(const httplib::Request& request);
+std::optional<std::int64_t> query_cursor(const httplib::Request& request);
+// An integer query parameter, e.g. forest_id; BadQueryParameter when malformed.
+std::optional<std::int64_t> query_integer(const httplib::Request& request, const char* name);
+
+// The media type of the body without parameters, lower case ("application/json").
+std::string media_type(const httplib::Request& request);
+// UnsupportedMediaType unless the body's media type is one of `accepted`.
+void require_media_type(const httplib::Request& request, std::initializer_list<std::string_view> accepted);
+
+void send_json(httplib::Response& response, int status, const nlohmann::json& body,
+               const char* content_type = "application/json");
+void send_text(httplib::Response& response, int status, std::string body, const char* content_type);
+
+}  // namespace lookout::server

@@ -1,0 +1,215 @@
+// Plans: submission to the queue, status, cancellation, GeoJSON and convergence.
+// Handlers only store and read; the workers solve.
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "api/geojson.h"
+#include "api/plan_json.h"
+#include "db/forest_store.h"
+#include "db/job_store.h"
+#include "server/config.h"
+#include "server/documents.h"
+#include "server/errors.h"
+#include "server/job_queue.h"
+#include "server/route_handlers.h"
+#include "server/thread_connections.h"
+#include "solver/exact.h"
+#include "solver/instance.h"
+
+namespace lookout::server {
+namespace {
+
+constexpr std::size_t kMaxIdempotencyKey = 200;
+
+db::JobId plan_id(const httplib::Request& request) { return db::JobId{path_id(request, 1, "plan")}; }
+
+std::string plan_path(db::JobId id) { return "/v1/plans/" + std::to_string(db::raw(id)); }
+
+// The request as stored: only the fields the client gave, so that it reads back through
+// api::parse_plan_request unchanged and an idempotent retry compares equal.
+std::string options_json(const api::PlanRequest& request) {
+    nlohmann::json options = {{"algorithm", solver::to_string(request.algorithm)}, {"seed", request.seed}};
+    if (request.population) options["population"] = *request.population;
+    if (request.generations) options["generations"] = *request.generations;
+    if (request.time_limit_s) options["time_limit_s"] = *request.time_limit_s;
+    return options.dump();
+}
+
+void send_job(httplib::Response& response, int status, const db::Job& job) {
+    send_text(response, status, job_document(job), "application/json");
+}
+
+// A printable ASCII token of at most kMaxIdempotencyKey characters, or nothing.
+std::optional<std::string> idempotency_key(const httplib::Request& request) {
+    if (!request.has_header("Idempotency-Key")) return std::nullopt;
+    std::string key = request.get_header_value("Idempotency-Key");
+    const bool printable = std::all_of(key.begin(), key.end(), [](unsigned char c) { return c > 0x20 && c < 0x7f; });
+    if (key.empty() || key.size() > kMaxIdempotencyKey || !printable)
+        throw api::ValidationError(400, "Invalid Idempotency-Key header",
+                                   {{"", "Idempotency-Key must be 1 to 200 printable ASCII characters without spaces"}});
+    return key;
+}
+
+std::optional<db::JobStatus> query_status(const httplib::Request& request) {
+    if (!request.has_param("status")) return std::nullopt;
+    const auto status = db::parse_job_status(request.get_param_value("status"));
+    if (!status)
+        throw BadQueryParameter(
+            "query parameter 'status' must be one of queued, running, succeeded, failed, cancelled");
+    return status;
+}
+
+void send_plan_page(RouteContext& context,
+                    const httplib::Request& request,
+                    httplib::Response& response,
+                    std::optional<db::ForestId> forest) {
+    db::JobFilter filter;
+    filter.forest_id = forest;
+    filter.status = query_status(request);
+    filter.limit = query_limit(request);
+    filter.cursor = query_cursor(request);
+    const auto page = db::JobStore(context.connections.get()).list(filter);
+    nlohmann::json items = nlohmann::json::array();
+    for (const auto& job : page.items) items.push_back(job_summary(job));
+    send_json(response, 200, page_document(std::move(items), page.next_cursor));
+}
+
+// The stored result back as solver types, for the GeoJSON view.
+struct FinishedPlan {
+    solver::Forest forest;
+    solver::Plan plan;
+};
+
+FinishedPlan finished_plan(const db::Job& job) {
+    if (!job.result_json)
+        throw db::Conflict("plan " + std::to_string(db::raw(job.id)) + " has no result (status " +
+                           std::string(db::to_string(job.status)) + ")");
+    api::InputLimits limits;
+    limits.max_points = std::numeric_limits<std::size_t>::max();
+    limits.max_rounds = std::numeric_limits<int>::max();
+    FinishedPlan finished{api::parse_forest(job.forest_json, limits), {}};
+    finished.plan = api::plan_from_json(nlohmann::json::parse(*job.result_json), finished.forest);
+    return finished;
+}
+
+}  // namespace
+
+void create_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const auto id = forest_id(request);
+    if (!request.body.empty()) require_media_type(request, {"application/json"});
+    const api::PlanRequest plan_request = api::parse_plan_request(request.body, context.config.plan);
+    const auto key = idempotency_key(request);
+
+    auto& connection = context.connections.get();
+    db::ForestStore forests(connection);
+    db::JobStore jobs(connection);
+    db::Transaction transaction(connection);
+    const auto stored = forests.get(id);
+    db::CreatedJob created;
+    if (auto earlier = key ? jobs.find_by_idempotency_key(id, *key) : std::nullopt) {
+        // A retry of an accepted request gets the same plan, also when the queue has
+        // filled since (create() still checks that the request is the same).
+        created = jobs.create({id, std::string(solver::to_string(plan_request.algorithm)),
+                               options_json(plan_request), plan_request.seed, {}, key, 0});
+    } else {
+        // Refuse now what a worker would refuse later: an unreachable point, or a
+        // forest too large for the exact solver.
+        api::check_plannable(stored.forest, context.config.input);
+        const solver::Instance instance(stored.forest);
+        if (plan_request.algorithm == solver::Algorithm::exact) solver::require_exact_size(instance);
+        if (jobs.count_queued() >= context.config.max_queue)
+            throw QueueFull("the plan queue is full (" + std::to_string(context.config.max_queue) +
+                                " queued); retry later",
+                            context.config.retry_after_s);
+        created = jobs.create({id, std::string(solver::to_string(plan_request.algorithm)),
+                               options_json(plan_request), plan_request.seed,
+                               api::to_json(stored.forest).dump(), key,
+                               plan_request.generations.value_or(solver::default_generations(plan_request.algorithm))});
+    }
+    const db::Job job = jobs.get(created.id);
+    transaction.commit();
+
+    if (created.created) {
+        context.queue.notify();
+        spdlog::info("plan {} queued: forest={} algorithm={} seed={}", db::raw(job.id), db::raw(id), job.algorithm,
+                     job.seed);
+    } else {
+        response.set_header("Idempotent-Replayed", "true");
+    }
+    response.set_header("Location", plan_path(job.id));
+    response.set_header("Retry-After", std::to_string(context.config.retry_after_s));
+    send_job(response, 202, job);
+}
+
+void list_forest_plans(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const auto id = forest_id(request);
+    if (!db::ForestStore(context.connections.get()).exists(id))
+        throw db::NotFound("forest " + std::to_string(db::raw(id)));
+    send_plan_page(context, request, response, id);
+}
+
+void list_plans(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const auto forest = query_integer(request, "forest_id");
+    send_plan_page(context, request, response,
+                   forest ? std::optional<db::ForestId>(db::ForestId{*forest}) : std::nullopt);
+}
+
+void get_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    send_job(response, 200, db::JobStore(context.connections.get()).get(plan_id(request)));
+}
+
+void cancel_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const auto id = plan_id(request);
+    auto& connection = context.connections.get();
+    const db::CancelResult result = context.queue.cancel(connection, id);
+    const db::Job job = db::JobStore(connection).get(id);
+    switch (result) {
+    case db::CancelResult::cancelled:
+        spdlog::info("plan {} cancelled before it ran", db::raw(id));
+        send_job(response, 200, job);
+        return;
+    case db::CancelResult::stopping:
+        spdlog::info("plan {} cancel requested while running", db::raw(id));
+        // The worker stops within a second and stores the best plan so far.
+        response.set_header("Location", plan_path(id));
+        send_job(response, 202, job);
+        return;
+    case db::CancelResult::finished:
+        break;
+    }
+    throw db::Conflict("plan " + std::to_string(db::raw(id)) + " has already " +
+                       (job.status == db::JobStatus::cancelled ? std::string("been cancelled")
+                                                               : "finished (" + std::string(db::to_string(job.status)) + ")"));
+}
+
+void plan_geojson(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    api::GeoLayer layer = api::GeoLayer::all;
+    if (request.has_param("layer")) {
+        const std::string name = request.get_param_value("layer");
+        if (name == "points") layer = api::GeoLayer::points;
+        else if (name == "sorties") layer = api::GeoLayer::sorties;
+        else if (name != "all") throw BadQueryParameter("query parameter 'layer' must be points, sorties or all");
+    }
+    const db::Job job = db::JobStore(context.connections.get()).get(plan_id(request));
+    const FinishedPlan finished = finished_plan(job);
+    nlohmann::json collection = api::plan_to_geojson(finished.forest, finished.plan, layer);
+    collection["plan_id"] = db::raw(job.id);
+    send_json(response, 200, collection, "application/geo+json");
+}
+
+void plan_convergence(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const auto id = plan_id(request);
+    db::JobStore jobs(context.connections.get());
+    const db::Job job = jobs.get(id);
+    const auto best_km = jobs.convergence(id);
+    send_json(response, 200,
+              {{"plan_id", db::raw(id)},
+               {"status", db::to_string(job.status)},
+               {"generations", best_km.size()},
+               {"best_km", best_km}});
+}
+
+}  // namespace lookout::server

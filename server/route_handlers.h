@@ -1,0 +1,30 @@
+#pragma once
+// The handlers behind route_table(), grouped by resource. Internal to server/.
+
+#include "server/http_support.h"
+
+namespace lookout::server {
+
+// forest_routes.cpp
+void list_forests(RouteContext&, const httplib::Request&, httplib::Response&);
+void create_forest(RouteContext&, const httplib::Request&, httplib::Response&);
+void get_forest(RouteContext&, const httplib::Request&, httplib::Response&);
+void patch_forest(RouteContext&, const httplib::Request&, httplib::Response&);
+void delete_forest(RouteContext&, const httplib::Request&, httplib::Response&);
+void list_points(RouteContext&, const httplib::Request&, httplib::Response&);
+void create_point(RouteContext&, const httplib::Request&, httplib::Response&);
+void get_point(RouteContext&, const httplib::Request&, httplib::Response&);
+void patch_point(RouteContext&, const httplib::Request&, httplib::Response&);
+void delete_point(RouteContext&, const httplib::Request&, httplib::Response&);
+void forest_geojson(RouteContext&, const httplib::Request&, httplib::Response&);
+
+// plan_routes.cpp
+void create_plan(RouteContext&, const httplib::Request&, httplib::Response&);
+void list_forest_plans(RouteContext&, const httplib::Request&, httplib::Response&);
+void list_plans(RouteContext&, const httplib::Request&, httplib::Response&);
+void get_plan(RouteContext&, const httplib::Request&, httplib::Response&);
+void cancel_plan(RouteContext&, const httplib::Request&, httplib::Response&);
+void plan_geojson(RouteContext&, const httplib::Request&, httplib::Response&);
+void plan_convergence(RouteContext&, const httplib::Request&, httplib::Response&);
+
+}  // namespace lookout::server

@@ -1,0 +1,117 @@
+#include "server/routes.h"
+
+#include <map>
+#include <regex>
+#include <set>
+
+#include "db/job_store.h"
+#include "server/config.h"
+#include "server/errors.h"
+#include "server/job_queue.h"
+#include "server/build_info.h"
+#include "server/route_handlers.h"
+#include "server/thread_connections.h"
+
+namespace lookout::server {
+namespace {
+
+void health(RouteContext& context, const httplib::Request&, httplib::Response& response) {
+    db::JobStore jobs(context.connections.get());
+    send_json(response, 200,
+              {{"status", "ok"},
+               {"version", version()},
+               {"queue_depth", jobs.count_queued()},
+               {"running", context.queue.running()},
+               {"workers", context.queue.workers()},
+               {"max_queue", context.config.max_queue}});
+}
+
+void openapi(RouteContext&, const httplib::Request&, httplib::Response& response) {
+    send_text(response, 200, std::string(openapi_yaml()), "application/yaml");
+}
+
+struct Route {
+    const char* method;
+    const char* path;  // as in openapi.yaml
+    Handler handler;
+};
+
+// The one list of routes; route_table() and register_routes() both read it.
+constexpr Route kRoutes[] = {
+    {"GET", "/v1/health", health},
+    {"GET", "/openapi.yaml", openapi},
+    {"GET", "/v1/forests", list_forests},
+    {"POST", "/v1/forests", create_forest},
+    {"GET", "/v1/forests/{id}", get_forest},
+    {"PATCH", "/v1/forests/{id}", patch_forest},
+    {"DELETE", "/v1/forests/{id}", delete_forest},
+    {"GET", "/v1/forests/{id}/points", list_points},
+    {"POST", "/v1/forests/{id}/points", create_point},
+    {"GET", "/v1/forests/{id}/points/{pid}", get_point},
+    {"PATCH", "/v1/forests/{id}/points/{pid}", patch_point},
+    {"DELETE", "/v1/forests/{id}/points/{pid}", delete_point},
+    {"GET", "/v1/forests/{id}/geojson", forest_geojson},
+    {"GET", "/v1/forests/{id}/plans", list_forest_plans},
+    {"POST", "/v1/forests/{id}/plans", create_plan},
+    {"GET", "/v1/plans", list_plans},
+    {"GET", "/v1/plans/{pid}", get_plan},
+    {"DELETE", "/v1/plans/{pid}", cancel_plan},
+    {"POST", "/v1/plans/{pid}/cancel", cancel_plan},
+    {"GET", "/v1/plans/{pid}/geojson", plan_geojson},
+    {"GET", "/v1/plans/{pid}/convergence", plan_convergence},
+};
+
+constexpr const char* kMethods[] = {"GET", "POST", "PUT", "PATCH", "DELETE"};
+
+// "/v1/forests/{id}" -> "/v1/forests/(\d+)"; other characters literal.
+std::string to_pattern(const std::string& path) {
+    static const std::regex parameter(R"(\{[a-z_]+\})");
+    std::string escaped;
+    for (char c : path) {
+        if (c == '.') escaped += "\\.";
+        else escaped += c;
+    }
+    return std::regex_replace(escaped, parameter, R"((\d+))");
+}
+
+void add(httplib::Server& server, const std::string& method, const std::string& pattern, httplib::Server::Handler handler) {
+    if (method == "GET") server.Get(pattern, std::move(handler));
+    else if (method == "POST") server.Post(pattern, std::move(handler));
+    else if (method == "PUT") server.Put(pattern, std::move(handler));
+    else if (method == "PATCH") server.Patch(pattern, std::move(handler));
+    else if (method == "DELETE") server.Delete(pattern, std::move(handler));
+}
+
+}  // namespace
+
+std::vector<RouteInfo> route_table() {
+    std::vector<RouteInfo> table;
+    for (const auto& route : kRoutes) table.push_back({route.method, route.path});
+    return table;
+}
+
+void register_routes(httplib::Server& server, RouteContext& context) {
+    std::map<std::string, std::set<std::string>> methods_of;  // path -> methods
+    for (const auto& route : kRoutes) {
+        add(server, route.method, to_pattern(route.path),
+            [&context, handler = route.handler](const httplib::Request& request, httplib::Response& response) {
+                handler(context, request, response);
+            });
+        methods_of[route.path].insert(route.method);
+    }
+    // A known path with another method is 405 with Allow, not httplib's 404.
+    for (const auto& [path, methods] : methods_of) {
+        std::string allow;
+        for (const char* method : kMethods)
+            if (methods.count(method)) allow += (allow.empty() ? "" : ", ") + std::string(method);
+        if (methods.count("GET")) allow += ", HEAD";
+        for (const char* method : kMethods) {
+            if (methods.count(method)) continue;
+            add(server, method, to_pattern(path), [allow](const httplib::Request&, httplib::Response&) {
+                throw MethodNotAllowed(allow);
+            });
+        }
+    }
+}
+
+}  // namespace lookout::server
