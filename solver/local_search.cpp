@@ -143,6 +143,23 @@ void Tours::insert_after(int round, int after_node, int node) {
     reindex(round, p, size(round) - 1);
 }
 
+std::vector<int> Tours::erase_segment(int round, int first, int length) {
+    auto& tour = tour_[idx(round)];
+    const auto begin = tour.begin() + first;
+    std::vector<int> nodes(begin, begin + length);
+    tour.erase(begin, begin + length);
+    for (int node : nodes) pos_[idx(round)][idx(node)] = -1;
+    reindex(round, first, size(round) - 1);
+    return nodes;
+}
+
+void Tours::insert_after(int round, int after_node, std::span<const int> nodes) {
+    const int p = position(round, after_node) + 1;
+    auto& tour = tour_[idx(round)];
+    tour.insert(tour.begin() + p, nodes.begin(), nodes.end());
+    reindex(round, p, size(round) - 1);
+}
+
 void Tours::restore(int round, std::vector<int> tour) {
     for (int node : tour_[idx(round)]) pos_[idx(round)][idx(node)] = -1;
     tour_[idx(round)] = std::move(tour);
@@ -195,13 +212,22 @@ double insertion_km(const Tours& tours, int round, int after, int node, int gone
 }  // namespace
 
 double evaluate(const Tours& tours, const RelocateLow& move) {
+    const Instance& in = tours.instance();
     const int from = tours.round_of_low(move.node);
-    return removal_km(tours, from, move.node) + insertion_km(tours, move.to_round, move.after, move.node, -1);
+    const int p = tours.position(from, move.node);
+    const int first = move.node, last = tours.at(from, p + move.length - 1);
+    const int before = tours.at(from, p - 1), behind = tours.at(from, p + move.length);
+    const int x = move.after, y = tours.next(move.to_round, x);
+    const double removed = in.km(before, behind) - in.km(before, first) - in.km(last, behind);
+    const double inserted = move.reversed ? in.km(x, last) + in.km(first, y) : in.km(x, first) + in.km(last, y);
+    return removed + inserted - in.km(x, y);
 }
 
 void apply(Tours& tours, const RelocateLow& move) {
-    tours.erase(tours.round_of_low(move.node), move.node);
-    tours.insert_after(move.to_round, move.after, move.node);
+    const int from = tours.round_of_low(move.node);
+    std::vector<int> nodes = tours.erase_segment(from, tours.position(from, move.node), move.length);
+    if (move.reversed) std::reverse(nodes.begin(), nodes.end());
+    tours.insert_after(move.to_round, move.after, nodes);
 }
 
 double evaluate(const Tours& tours, const SwapLow& move) {
@@ -316,7 +342,43 @@ class LocalSearch::Descent {
         for (int r = 0; r < tours_.rounds(); ++r)
             if (tours_.contains(r, u) && improve_in_round(r, u)) return true;
         if (in_.is_high(u) || tours_.rounds() < 2) return false;
-        return relocate(u) || swap(u);
+        return relocate(u) || relocate_chain(u) || swap(u);
+    }
+
+    // relocate_low of 2 or 3 consecutive low points with u at one end, u landing next
+    // to one of its neighbours in another round.
+    bool relocate_chain(int u) {
+        const int from = tours_.round_of_low(u);
+        const int n = tours_.size(from);
+        const int i = tours_.position(from, u);
+        for (int length = 2; length <= 3; ++length) {
+            for (int forward = 0; forward < 2; ++forward) {
+                const int first = forward ? i : i - length + 1;
+                const int last = first + length - 1;
+                if (first < 1 || last > n - 1) continue;
+                bool all_low = true;
+                for (int p = first; p <= last; ++p) all_low = all_low && !in_.is_high(tours_.at(from, p));
+                if (!all_low) continue;
+                const int head = tours_.at(from, first);
+                const bool u_first = first == i;
+                for (int v : nb_.of(u)) {
+                    for (int r = 0; r < tours_.rounds(); ++r) {
+                        if (r == from || !tours_.contains(r, v)) continue;
+                        // After v, u must lead; before v, u must trail.
+                        for (int side = 0; side < 2; ++side) {
+                            const int after = side == 0 ? v : tours_.prev(r, v);
+                            const bool reversed = side == 0 ? !u_first : u_first;
+                            const RelocateLow move{head, r, after, length, reversed};
+                            if (take(move, evaluate(tours_, move), {from, r},
+                                     {head, tours_.at(from, last), tours_.at(from, first - 1),
+                                      tours_.at(from, last + 1), after, tours_.next(r, after)}))
+                                return true;
+                        }
+                    }
+                }
+            }
+        }
+        return false;
     }
 
     bool improve_in_round(int r, int u) {

@@ -64,6 +64,9 @@ class Tours {
     void move_segment(int round, int first, int length, int after, bool reversed);
     void erase(int round, int node);
     void insert_after(int round, int after_node, int node);
+    // Takes positions first..first+length-1 (base excluded) out of a round.
+    std::vector<int> erase_segment(int round, int first, int length);
+    void insert_after(int round, int after_node, std::span<const int> nodes);
     // Copies one round's tour out and back in (to undo a rejected move).
     std::vector<int> save(int round) const { return tour_[idx(round)]; }
     void restore(int round, std::vector<int> tour);
@@ -98,12 +101,16 @@ struct OrOpt {
 double evaluate(const Tours& tours, const OrOpt& move);
 void apply(Tours& tours, const OrOpt& move);
 
-// Moves low point `node` out of its round into round `to_round`, right after node
-// `after` (the base or a point of that round).
+// Moves low point `node`, with the length - 1 low points that follow it in its round
+// (length 1..3), into round `to_round` right after node `after` (the base or a point
+// of that round), reversed when asked. A chain of low points often pays off only as a
+// whole: moved one by one, the first step is a detour.
 struct RelocateLow {
     int node = 0;
     int to_round = 0;
     int after = 0;
+    int length = 1;
+    bool reversed = false;
 };
 double evaluate(const Tours& tours, const RelocateLow& move);
 void apply(Tours& tours, const RelocateLow& move);

@@ -66,7 +66,8 @@ class Memetic {
             }
             result.best_km_per_generation.push_back(best_.km);
             report(generation);
-            if (since_best >= stall_after(instance_)) break;
+            // With a time limit the caller has given the time: a stall only restarts.
+            if (!deadline_ && since_best >= stall_after(instance_)) break;
             if (since_restart >= restart_after(instance_)) {
                 restart();
                 since_restart = 0;
