@@ -12,7 +12,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <sys/wait.h>
+
+#include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -70,6 +74,33 @@ inline std::string read_text(const std::filesystem::path& path) {
 }
 
 inline std::filesystem::path source_dir() { return LOOKOUT_SOURCE_DIR; }
+
+// ../shared/tools/validate_solution.py beside the project, or empty where ../shared is
+// absent (a user's clone): callers GTEST_SKIP then.
+inline std::filesystem::path validator_path() {
+    const auto path = source_dir() / ".." / "shared" / "tools" / "validate_solution.py";
+    return std::filesystem::exists(path) ? path : std::filesystem::path();
+}
+
+// Runs the independent validator on a forest document and a plan document (or a plan
+// resource with the plan under "result"); returns its exit code and appends its output.
+inline int validate_plan(const std::filesystem::path& dir,
+                         const std::string& forest_text,
+                         const json& plan,
+                         std::string* output = nullptr) {
+    static std::atomic<int> counter{0};
+    const int n = counter++;
+    const auto forest_file = dir / ("forest-" + std::to_string(n) + ".json");
+    const auto plan_file = dir / ("plan-" + std::to_string(n) + ".json");
+    const auto out_file = dir / ("validate-" + std::to_string(n) + ".txt");
+    std::ofstream(forest_file) << forest_text;
+    std::ofstream(plan_file) << plan.dump();
+    const std::string command = "python3 '" + validator_path().string() + "' '" + forest_file.string() + "' '" +
+                                plan_file.string() + "' > '" + out_file.string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    if (output) *output += read_text(out_file);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 inline json body_json(const httplib::Result& result) {
     if (!result) return json();
