@@ -1,1 +1,9 @@
+# Google Benchmark micro-benchmarks of the solver core (Debian libbenchmark-dev).
+# Smoke run: build/bench/lookout_microbench --benchmark_min_time=0.01
+find_package(benchmark REQUIRED)
 
+add_executable(lookout_microbench microbench.cpp)
+target_link_libraries(lookout_microbench PRIVATE lookout::solver nlohmann_json::nlohmann_json
+                      benchmark::benchmark lookout_options)
+target_compile_definitions(lookout_microbench PRIVATE
+    LOOKOUT_BENCH_INSTANCES="${CMAKE_CURRENT_SOURCE_DIR}/instances")
