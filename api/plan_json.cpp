@@ -8,10 +8,15 @@
 
 namespace lookout::api {
 
-PlanRequest plan_request_from_json(const json& body, const PlanLimits& limits) {
+PlanRequest plan_request_from_json(const json& raw, const PlanLimits& limits) {
     std::vector<FieldError> errors;
     FieldReader reader(errors);
     PlanRequest request;
+    // null stands for "the default", as when a client echoes back a stored request.
+    json body = raw;
+    if (body.is_object())
+        for (const char* key : {"algorithm", "seed", "population", "generations", "time_limit_s"})
+            if (body.contains(key) && body[key].is_null()) body.erase(key);
     if (reader.object(body, "", {"algorithm", "seed", "population", "generations", "time_limit_s"})) {
         if (auto name = reader.string(body, "", "algorithm", false)) {
             if (auto algorithm = solver::parse_algorithm(*name)) request.algorithm = *algorithm;
@@ -47,9 +52,9 @@ PlanRequest parse_plan_request(std::string_view text, const PlanLimits& limits) 
 
 json to_json(const PlanRequest& request) {
     json body = {{"algorithm", solver::to_string(request.algorithm)}, {"seed", request.seed}};
-    body["population"] = request.population ? json(*request.population) : json(nullptr);
-    body["generations"] = request.generations ? json(*request.generations) : json(nullptr);
-    body["time_limit_s"] = request.time_limit_s ? json(*request.time_limit_s) : json(nullptr);
+    if (request.population) body["population"] = *request.population;
+    if (request.generations) body["generations"] = *request.generations;
+    if (request.time_limit_s) body["time_limit_s"] = *request.time_limit_s;
     return body;
 }
 

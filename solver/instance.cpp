@@ -70,6 +70,8 @@ Instance::Instance(const Forest& forest) : rounds_(forest.rounds), uav_(forest.u
         }
     }
 
+    limits_bind_ = uav_.max_sortie_km.has_value() || (uav_.max_leg_km.has_value() && n > 1 && !leg_ok(km_.maxCoeff()));
+
     // Every point must be servable on its own: out and back within both limits.
     for (int i = 1; i < n; ++i) {
         const std::string& name = forest.points[static_cast<std::size_t>(i - 1)].name;

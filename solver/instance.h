@@ -48,8 +48,10 @@ class Instance {
     const UavLimits& uav() const { return uav_; }
     // True when a leg of this length is allowed.
     bool leg_ok(double leg_km) const;
-    // True when some limit can split a round into several sorties.
-    bool has_limits() const { return uav_.max_leg_km || uav_.max_sortie_km; }
+    // True when some limit can cut a round into several sorties: max_sortie_km is set, or
+    // max_leg_km is shorter than the longest distance. Otherwise one sortie per round is
+    // the optimal cut (triangle inequality) and a round costs its plain closed tour.
+    bool has_limits() const { return limits_bind_; }
 
   private:
     DistanceMatrix km_;
@@ -57,6 +59,7 @@ class Instance {
     std::vector<bool> is_high_;
     int rounds_ = 1;
     UavLimits uav_;
+    bool limits_bind_ = false;
 };
 
 }  // namespace lookout::solver

@@ -152,10 +152,7 @@ Chromosome round_exchange_child(const Instance& instance,
 }  // namespace
 
 OrdersKm::OrdersKm(const Instance& instance) : instance_(instance) {
-    const auto& uav = instance.uav();
-    splits_ = uav.max_sortie_km.has_value() ||
-              (uav.max_leg_km.has_value() && instance.node_count() > 1 &&
-               !instance.leg_ok(instance.distances().maxCoeff()));
+    splits_ = instance.has_limits();
 }
 
 double OrdersKm::operator()(const RoundOrders& orders) const {
