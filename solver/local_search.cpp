@@ -384,39 +384,42 @@ class LocalSearch::Descent {
     bool improve_in_round(int r, int u) {
         const int n = tours_.size(r);
         const int i = tours_.position(r, u);
+        // Gain criterion (as in Lin-Kernighan): a two_opt whose new edge (u, v) is not
+        // shorter than the removed edge next to u is found from the other end, if at all.
+        const double next_km = in_.km(u, tours_.at(r, i + 1)), prev_km = in_.km(u, tours_.at(r, i + n - 1));
         for (int v : nb_.of(u)) {
+            const double uv_km = in_.km(u, v);
             const int j = tours_.position(r, v);
             if (j < 0) continue;
             // two_opt, new edge (u, v): with u's and v's successors, or predecessors.
             if (j != (i + 1) % n && i != (j + 1) % n) {
                 const TwoOpt after{r, i, j};
-                if (take(after, evaluate(tours_, after), {r},
-                         {u, v, tours_.at(r, i + 1), tours_.at(r, j + 1)}))
+                if (uv_km < next_km && take(after, evaluate(tours_, after), {r},
+                                            {u, v, tours_.at(r, i + 1), tours_.at(r, j + 1)}))
                     return true;
                 const TwoOpt before{r, (i + n - 1) % n, (j + n - 1) % n};
-                if (take(before, evaluate(tours_, before), {r},
-                         {u, v, tours_.at(r, i + n - 1), tours_.at(r, j + n - 1)}))
+                if (uv_km < prev_km && take(before, evaluate(tours_, before), {r},
+                                            {u, v, tours_.at(r, i + n - 1), tours_.at(r, j + n - 1)}))
                     return true;
             }
             // or_opt: a segment with u at one end lands next to v.
             for (int length = 1; length <= 3; ++length) {
                 for (int forward = 0; forward < (length == 1 ? 1 : 2); ++forward) {
-                    const int first = forward ? i : i - length + 1;
-                    const int last = first + length - 1;
-                    if (first < 1 || last > n - 1) continue;
-                    if (j >= first && j <= last) continue;
-                    const bool u_first = first == i;
-                    // After v, u must lead; before v, u must trail.
-                    for (int side = 0; side < 2; ++side) {
-                        const int after = side == 0 ? j : (j + n - 1) % n;
-                        if (after >= first - 1 && after <= last) continue;
-                        const bool reversed = side == 0 ? !u_first : u_first && length > 1;
-                        const OrOpt move{r, first, length, after, reversed};
-                        if (take(move, evaluate(tours_, move), {r},
-                                 {tours_.at(r, first), tours_.at(r, last), tours_.at(r, first - 1),
-                                  tours_.at(r, last + 1), tours_.at(r, after), tours_.at(r, after + 1)}))
-                            return true;
-                    }
+                const int first = forward ? i : i - length + 1;
+                const int last = first + length - 1;
+                if (first < 1 || last > n - 1 || (j >= first && j <= last)) continue;
+                const bool u_first = first == i;
+                // After v, u must lead; before v, u must trail.
+                for (int side = 0; side < 2; ++side) {
+                    const int after = side == 0 ? j : (j + n - 1) % n;
+                    if (after >= first - 1 && after <= last) continue;
+                    const bool reversed = side == 0 ? !u_first : u_first && length > 1;
+                    const OrOpt move{r, first, length, after, reversed};
+                    if (take(move, evaluate(tours_, move), {r},
+                             {tours_.at(r, first), tours_.at(r, last), tours_.at(r, first - 1), tours_.at(r, last + 1),
+                              tours_.at(r, after), tours_.at(r, after + 1)}))
+                        return true;
+                }
                 }
             }
         }
