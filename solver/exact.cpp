@@ -31,18 +31,6 @@ int distribution_stages(const Instance& instance) {
     return std::max(1, std::min(instance.rounds(), low));
 }
 
-// True when a round may do better as several sorties than as one closed tour: a
-// sortie limit, or a leg too long to fly. Without either, the triangle inequality
-// makes one tour optimal (merging two sorties never adds distance).
-bool sorties_may_split(const Instance& instance) {
-    if (instance.uav().max_sortie_km) return true;
-    if (!instance.uav().max_leg_km) return false;
-    for (int i = 0; i < instance.node_count(); ++i)
-        for (int j = i + 1; j < instance.node_count(); ++j)
-            if (!instance.leg_ok(instance.km(i, j))) return true;
-    return false;
-}
-
 // Bits 0..L-1 are the low points, bits L..n-1 the high points, so the set a round
 // visits is high_mask | (a subset of the low bits).
 class SubsetSolver {
@@ -54,7 +42,7 @@ class SubsetSolver {
         node_of_bit_.insert(node_of_bit_.end(), instance.high().begin(), instance.high().end());
         high_mask_ = ((Mask{1} << n_) - 1) & ~((Mask{1} << low_) - 1);
         max_sortie_km_ = instance.uav().max_sortie_km ? *instance.uav().max_sortie_km + 1e-9 : kInf;
-        split_ = sorties_may_split(instance);
+        split_ = instance.has_limits();
         leg_km_.resize(static_cast<std::size_t>((n_ + 1) * (n_ + 1)));
         for (int i = -1; i < n_; ++i)
             for (int j = -1; j < n_; ++j) {
@@ -250,7 +238,7 @@ class SubsetSolver {
 
 void require_exact_size(const Instance& instance) {
     const int points = instance.point_count();
-    const bool split = sorties_may_split(instance);
+    const bool split = instance.has_limits();
     const int limit = split ? kExactMaxPointsWithSorties : kExactMaxPoints;
     if (points > limit)
         throw InfeasibleInstance(

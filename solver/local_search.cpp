@@ -16,18 +16,6 @@ constexpr double kGainEpsKm = 1e-9;
 
 std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
-// True when the UAV limits can make the optimal sortie cut of an order differ from
-// the one closed tour: a sortie limit, or a leg longer than max_leg_km (the paper's
-// 100 km in a 50 km square never binds, so those forests search at plain-tour speed).
-bool limits_bind(const Instance& instance) {
-    if (instance.uav().max_sortie_km) return true;
-    if (!instance.uav().max_leg_km) return false;
-    for (int i = 0; i < instance.node_count(); ++i)
-        for (int j = i + 1; j < instance.node_count(); ++j)
-            if (!instance.leg_ok(instance.km(i, j))) return true;
-    return false;
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------- Neighbours
@@ -545,10 +533,10 @@ class LocalSearch::Descent {
 };
 
 LocalSearch::LocalSearch(const Instance& instance, int neighbour_count)
-    : instance_(instance), neighbours_(instance, neighbour_count), limits_bind_(limits_bind(instance)) {}
+    : instance_(instance), neighbours_(instance, neighbour_count) {}
 
 double LocalSearch::run(RoundOrders& orders, Rng& rng) {
-    Descent descent(instance_, neighbours_, orders, limits_bind_, rng);
+    Descent descent(instance_, neighbours_, orders, instance_.has_limits(), rng);
     const double km = descent.run();
     orders = descent.orders();
     return km;

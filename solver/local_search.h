@@ -127,10 +127,11 @@ struct SwapLow {
 double evaluate(const Tours& tours, const SwapLow& move);
 void apply(Tours& tours, const SwapLow& move);
 
-// Runs the moves to a local optimum. Without UAV limits a move is taken when its plain
-// tour delta is negative; with limits a round costs its optimal sortie cut (split_km),
-// so promising moves are applied, re-cut, and undone unless the true total drops:
-// every accepted plan stays feasible after decode. Reusable across calls.
+// Runs the moves to a local optimum. Without UAV limits that bind (Instance::has_limits)
+// a move is taken when its plain tour delta is negative. With them a round costs its
+// optimal sortie cut (split_km), so promising moves are applied, re-cut, and undone
+// unless the true total drops: every accepted plan stays feasible after decode.
+// Reusable across calls.
 class LocalSearch {
   public:
     LocalSearch(const Instance& instance, int neighbour_count);
@@ -145,7 +146,6 @@ class LocalSearch {
     class Descent;
     const Instance& instance_;
     Neighbours neighbours_;
-    bool limits_bind_ = false;
 };
 
 }  // namespace lookout::solver
