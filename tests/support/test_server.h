@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "server/app.h"
 #include "server/config.h"
@@ -41,7 +44,9 @@ inline server::Config test_config(const std::string& db_path) {
     config.workers = 2;
     config.http_threads = 4;
     config.progress_interval_ms = 100;
-    config.log_level = "warn";
+    // LOOKOUT_TEST_LOG=info shows the server's request and job lines while debugging.
+    const char* level = std::getenv("LOOKOUT_TEST_LOG");
+    config.log_level = level ? level : "warn";
     return config;
 }
 
@@ -100,6 +105,43 @@ inline int validate_plan(const std::filesystem::path& dir,
     const int status = std::system(command.c_str());
     if (output) *output += read_text(out_file);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The validator over many (forest document, plan) pairs in one Python process (its
+// start-up dominates a single check): the exit code of each, and all output.
+inline std::vector<int> validate_plans(const std::filesystem::path& dir,
+                                       const std::vector<std::pair<std::string, json>>& pairs,
+                                       std::string* output = nullptr) {
+    std::ofstream list(dir / "pairs.txt");
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const auto forest_file = dir / ("batch-forest-" + std::to_string(i) + ".json");
+        const auto plan_file = dir / ("batch-plan-" + std::to_string(i) + ".json");
+        std::ofstream(forest_file) << pairs[i].first;
+        std::ofstream(plan_file) << pairs[i].second.dump();
+        list << forest_file.string() << "\t" << plan_file.string() << "\n";
+    }
+    list.close();
+    const auto script = dir / "batch.py";
+    std::ofstream(script) << "import sys\n"
+                             "sys.path.insert(0, sys.argv[1])\n"
+                             "import validate_solution\n"
+                             "for i, line in enumerate(open(sys.argv[2])):\n"
+                             "    forest, plan = line.rstrip('\\n').split('\\t')\n"
+                             "    print('#', i, 'rc', validate_solution.main(['validate_solution.py', forest, plan]), flush=True)\n";
+    const auto out_file = dir / "batch.txt";
+    const std::string command = "python3 '" + script.string() + "' '" + validator_path().parent_path().string() +
+                                "' '" + (dir / "pairs.txt").string() + "' > '" + out_file.string() + "' 2>&1";
+    std::system(command.c_str());
+    const std::string text = read_text(out_file);
+    if (output) *output += text;
+    std::vector<int> codes(pairs.size(), -1);
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+        std::size_t index = 0;
+        int code = -1;
+        if (std::sscanf(line.c_str(), "# %zu rc %d", &index, &code) == 2 && index < codes.size()) codes[index] = code;
+    }
+    return codes;
 }
 
 inline json body_json(const httplib::Result& result) {
