@@ -80,7 +80,7 @@ MissionOptions parse_mission_query(std::optional<std::string_view> alt_m) {
     char* end = nullptr;
     const double value = text.empty() ? NAN : std::strtod(text.c_str(), &end);
     if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value))
-        throw ValidationError(400, "Invalid query parameter", {{"/alt_m", "must be a number of metres, not '" + text + "'"}});
+        throw ValidationError(400, "Invalid query parameter", {{"/alt_m", "must be a number of metres above home"}});
     if (!(value > 0 && value <= kMaxMissionAltM))
         throw ValidationError(422, "Query parameter out of range",
                               {{"/alt_m", "must be greater than 0 and at most " + number(kMaxMissionAltM, "%.0f") +
@@ -135,15 +135,21 @@ std::string qgc_waypoints(const solver::Forest& forest, const solver::Plan& plan
     return text;
 }
 
-std::string mission_file_name(const solver::Forest& forest, int round, int sortie, std::string_view extension) {
+std::string file_stem(const solver::Forest& forest) {
     std::string name;
     for (char c : forest.name) {
         const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
                           c == '_' || c == '-';
         name += keep ? c : '-';
     }
-    if (name.empty()) name = "forest";
-    return name + "-r" + std::to_string(round) + "-s" + std::to_string(sortie) + "." + std::string(extension);
+    // A name of dots alone would be a path, not a file.
+    if (name.find_first_not_of('.') == std::string::npos) name = "forest";
+    return name;
+}
+
+std::string mission_file_name(const solver::Forest& forest, int round, int sortie, std::string_view extension) {
+    return file_stem(forest) + "-r" + std::to_string(round) + "-s" + std::to_string(sortie) + "." +
+           std::string(extension);
 }
 
 }  // namespace lookout::api

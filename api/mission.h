@@ -68,8 +68,9 @@ std::string qgc_waypoints(const solver::Forest& forest,
                           int sortie,
                           const MissionOptions& options = {});
 
-// A file name for downloads, e.g. "blackforest-r1-s2.plan": the forest name reduced to
-// [A-Za-z0-9._-].
+// The forest name reduced to [A-Za-z0-9._-] for file names ("forest" when nothing is left).
+std::string file_stem(const solver::Forest& forest);
+// A file name for downloads, e.g. "blackforest-r1-s2.plan".
 std::string mission_file_name(const solver::Forest& forest, int round, int sortie, std::string_view extension);
 
 }  // namespace lookout::api

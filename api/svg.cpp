@@ -47,7 +47,7 @@ std::string path_command(char command, double u, double v) {
 }
 std::string move_to(double u, double v) { return path_command('M', u, v); }
 std::string line_to(double u, double v) { return path_command('L', u, v); }
-std::string km_text(double km) { return fixed(km, km < 100 ? 2 : 1) + " km"; }
+std::string km_text(double km) { return fixed(km, 2) + " km"; }
 
 const char* round_colour(std::size_t round) { return kRoundColours[round % kRoundColours.size()]; }
 

@@ -154,6 +154,8 @@ TEST(Mission, FileNamesAreSafe) {
     solver::Forest forest;
     forest.name = "Schwarz wald/../x";
     EXPECT_EQ(mission_file_name(forest, 1, 2, "plan"), "Schwarz-wald-..-x-r1-s2.plan");
+    forest.name = "..";
+    EXPECT_EQ(file_stem(forest), "forest");
 }
 
 }  // namespace

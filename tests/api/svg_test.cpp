@@ -67,11 +67,11 @@ TEST(Svg, LegendStatesKmPerRoundAndTotal) {
     const solver::Plan plan = simple_plan(forest);
     const std::string svg = route_svg(forest, plan);
     char total[64];
-    std::snprintf(total, sizeof total, "Total: %.1f km", plan.total_km);
+    std::snprintf(total, sizeof total, "Total: %.2f km", plan.total_km);
     EXPECT_NE(svg.find(total), std::string::npos);
     for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
         char row[64];
-        std::snprintf(row, sizeof row, "Round %zu: %.1f km", r + 1, plan.rounds[r].km);
+        std::snprintf(row, sizeof row, "Round %zu: %.2f km", r + 1, plan.rounds[r].km);
         EXPECT_NE(svg.find(row), std::string::npos) << row;
     }
 }

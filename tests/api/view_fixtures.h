@@ -18,7 +18,7 @@
 
 namespace lookout::testing {
 
-inline std::string read_text(const std::string& path) {
+inline std::string read_file_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream out;
     out << in.rdbuf();
@@ -27,7 +27,7 @@ inline std::string read_text(const std::string& path) {
 
 // A forest document of the repository, e.g. "bench/instances/case3-s01.json".
 inline solver::Forest load_forest(const std::string& relative) {
-    return api::parse_forest(read_text(std::string(LOOKOUT_SOURCE_DIR) + "/" + relative));
+    return api::parse_forest(read_file_text(std::string(LOOKOUT_SOURCE_DIR) + "/" + relative));
 }
 
 // A feasible plan without running a solver: every round visits all high points and
