@@ -1,0 +1,556 @@
+// Lookout dashboard: plain JavaScript against the REST API v1 of the same server.
+// Every API error is shown to the user in words (problem+json title, detail, fields).
+'use strict';
+
+const ROUND_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
+const POLL_MS = 600;
+const CONVERGENCE_REFRESH_MS = 2000;
+
+const state = {
+  forests: [],
+  forest: null,        // the selected forest document (points with ids)
+  planId: null,        // the plan shown or being polled
+  pollTimer: null,
+  lastConvergenceAt: 0,
+  busy: false,
+};
+
+const $ = (id) => document.getElementById(id);
+
+function el(tag, attributes = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [name, value] of Object.entries(attributes)) {
+    if (value === undefined || value === null || value === false) continue;
+    if (name === 'text') node.textContent = value;
+    else if (name.startsWith('on')) node.addEventListener(name.slice(2), value);
+    else node.setAttribute(name, value === true ? '' : value);
+  }
+  for (const child of children) node.append(child);
+  return node;
+}
+
+// ---- API access -----------------------------------------------------------------
+
+class ApiError extends Error {
+  constructor(title, detail = '', errors = [], status = 0) {
+    super(detail ? `${title}: ${detail}` : title);
+    this.title = title;
+    this.detail = detail;
+    this.errors = errors;
+    this.status = status;
+  }
+}
+
+function authHeaders() {
+  const key = sessionStorage.getItem('lookout-api-key');
+  return key ? { Authorization: `Bearer ${key}` } : {};
+}
+
+async function problemOf(response) {
+  const type = response.headers.get('Content-Type') || '';
+  let title = `${response.status} ${response.statusText || 'error'}`;
+  let detail = '';
+  let errors = [];
+  try {
+    if (type.includes('json')) {
+      const problem = await response.json();
+      title = problem.title || title;
+      detail = problem.detail || '';
+      errors = Array.isArray(problem.errors) ? problem.errors : [];
+    } else {
+      detail = (await response.text()).slice(0, 400);
+    }
+  } catch (ignored) {
+    // The body was not what the header said; the status line is all we have.
+  }
+  return new ApiError(title, detail, errors, response.status);
+}
+
+async function api(path, { method = 'GET', body, type = 'application/json' } = {}) {
+  const headers = { ...authHeaders() };
+  if (body !== undefined) headers['Content-Type'] = type;
+  let response;
+  try {
+    response = await fetch(path, { method, headers, body });
+  } catch (error) {
+    throw new ApiError('Cannot reach the Lookout server', `${error.message}. Is it still running?`);
+  }
+  if (!response.ok) throw await problemOf(response);
+  return response;
+}
+
+const apiJson = async (path, options) => (await api(path, options)).json();
+
+// ---- messages -----------------------------------------------------------------------
+
+function showProblem(error, doing) {
+  const box = $('problem');
+  const title = error instanceof ApiError ? error.title : 'Something went wrong';
+  $('problem-title').textContent = doing ? `${doing}: ${title}` : title;
+  const detail = error instanceof ApiError ? error.detail : String(error && error.message || error);
+  $('problem-detail').textContent = detail;
+  $('problem-detail').hidden = !detail;
+  const list = $('problem-errors');
+  list.replaceChildren();
+  for (const field of (error.errors || [])) {
+    const where = field.pointer ? el('code', { text: field.pointer }) : 'the document';
+    list.append(el('li', {}, where, ` ${field.detail}`));
+  }
+  box.hidden = false;
+  box.scrollIntoView({ block: 'nearest' });
+}
+
+function clearProblem() { $('problem').hidden = true; }
+
+function hint(text) { $('map-hint').textContent = text || ''; }
+
+async function attempt(doing, action) {
+  if (state.busy) return undefined;
+  state.busy = true;
+  try {
+    clearProblem();
+    return await action();
+  } catch (error) {
+    showProblem(error, doing);
+    return undefined;
+  } finally {
+    state.busy = false;
+  }
+}
+
+// ---- SVG views ------------------------------------------------------------------------
+
+async function loadSvg(container, path) {
+  const text = await (await api(path)).text();
+  const parsed = new DOMParser().parseFromString(text, 'image/svg+xml');
+  const root = parsed.documentElement;
+  if (root.nodeName !== 'svg') throw new ApiError('The server sent a picture that is not SVG', path);
+  const svg = document.importNode(root, true);
+  container.replaceChildren(svg);
+  return svg;
+}
+
+// A click on the map in forest coordinates, by the projection the SVG carries.
+function coordinateOf(svg, event) {
+  const point = svg.createSVGPoint();
+  point.x = event.clientX;
+  point.y = event.clientY;
+  const local = point.matrixTransform(svg.getScreenCTM().inverse());
+  const get = (name) => Number(svg.getAttribute(name));
+  return {
+    crs: svg.getAttribute('data-crs'),
+    x: get('data-x0') + local.x / get('data-sx'),
+    y: get('data-y0') - local.y / get('data-sy'),
+  };
+}
+
+function showTab(which) {
+  const route = which === 'route';
+  $('tab-forest').setAttribute('aria-selected', String(!route));
+  $('tab-route').setAttribute('aria-selected', String(route));
+  $('forest-view').hidden = route;
+  $('route-view').hidden = !route;
+  $('edit-tools').hidden = route || !state.forest;
+  if (route) hint('Hover over a sortie for its km and stops; arrows give the direction of flight.');
+}
+
+// ---- forests ----------------------------------------------------------------------------
+
+async function refreshHealth() {
+  try {
+    const health = await apiJson('/v1/health');
+    $('health').textContent =
+      `v${health.version} · ${health.workers} workers · ${health.running} running · ${health.queue_depth} queued`;
+  } catch (error) {
+    $('health').textContent = error.title;
+  }
+}
+
+async function refreshForests() {
+  const page = await apiJson('/v1/forests?limit=200');
+  state.forests = page.items;
+  const list = $('forest-list');
+  list.replaceChildren();
+  for (const forest of state.forests) {
+    const selected = state.forest && state.forest.id === forest.id;
+    list.append(el('li', { class: selected ? 'selected' : null, 'data-id': forest.id },
+      el('button', { type: 'button', class: 'pick', 'aria-current': selected ? 'true' : null,
+                     onclick: () => attempt('Could not open the forest', () => selectForest(forest.id)) },
+        el('strong', { text: forest.name }),
+        el('span', { text: `${forest.point_count} points · ${forest.crs} · ${forest.rounds} rounds` })),
+      el('button', { type: 'button', class: 'remove danger', title: `Delete ${forest.name}`,
+                     'aria-label': `Delete forest ${forest.name}`,
+                     onclick: () => deleteForest(forest) }, '×')));
+  }
+  $('forest-empty').hidden = state.forests.length > 0;
+}
+
+async function deleteForest(forest) {
+  if (!window.confirm(`Delete forest "${forest.name}" with its points and finished plans?`)) return;
+  await attempt('Could not delete the forest', async () => {
+    await api(`/v1/forests/${forest.id}`, { method: 'DELETE' });
+    if (state.forest && state.forest.id === forest.id) {
+      state.forest = null;
+      stopPolling();
+      resetViews();
+    }
+    await refreshForests();
+  });
+}
+
+function resetViews() {
+  $('map-title').textContent = 'Select or create a forest';
+  $('forest-view').replaceChildren();
+  $('route-view').replaceChildren();
+  $('convergence-view').replaceChildren();
+  for (const id of ['plan-card', 'result-card', 'history-card', 'chart-card', 'edit-tools']) $(id).hidden = true;
+  $('tab-route').disabled = true;
+  showTab('forest');
+}
+
+async function selectForest(id, { keepPlan = false } = {}) {
+  state.forest = await apiJson(`/v1/forests/${id}`);
+  const forest = state.forest;
+  $('map-title').textContent = `${forest.name} — ${forest.points.length} points, ${forest.rounds} rounds`;
+  const svg = await loadSvg($('forest-view'), `/v1/forests/${id}/map.svg`);
+  svg.addEventListener('click', onMapClick);
+  $('plan-card').hidden = false;
+  updateTool();
+  if (!keepPlan) {
+    stopPolling();
+    state.planId = null;
+    $('result-card').hidden = true;
+    $('chart-card').hidden = true;
+    $('route-view').replaceChildren();
+    $('tab-route').disabled = true;
+    showTab('forest');
+  }
+  await refreshForests();
+  await refreshPlanList();
+}
+
+function documentType(text) {
+  try {
+    const body = JSON.parse(text);
+    if (body && body.type === 'FeatureCollection') return 'application/geo+json';
+  } catch (ignored) {
+    // Not JSON: send it anyway; the server says what is wrong, and where.
+  }
+  return 'application/json';
+}
+
+async function createForest() {
+  const text = $('forest-text').value.trim();
+  if (!text) {
+    showProblem(new ApiError('Nothing to create', 'paste a forest document or choose a file first'));
+    return;
+  }
+  await attempt('Could not create the forest', async () => {
+    const response = await api('/v1/forests', { method: 'POST', body: text, type: documentType(text) });
+    const created = await response.json();
+    $('forest-text').value = '';
+    $('forest-file').value = '';
+    $('create-details').open = false;
+    hint(`Created forest ${created.name} (id ${created.id}).`);
+    await selectForest(created.id);
+  });
+}
+
+// ---- editing points by clicking on the map ---------------------------------------------
+
+function currentTool() {
+  const checked = document.querySelector('input[name=tool]:checked');
+  return checked ? checked.value : 'none';
+}
+
+function updateTool() {
+  const tool = currentTool();
+  const view = $('forest-view');
+  view.classList.toggle('editing', tool === 'high' || tool === 'low');
+  view.classList.toggle('removing', tool === 'remove');
+  $('edit-tools').hidden = !state.forest || !$('route-view').hidden;
+  const hints = {
+    none: 'Hover over a mark to see its name.',
+    high: 'Click where the new high-level point goes (visited in every round).',
+    low: 'Click where the new low-level point goes (visited once a day).',
+    remove: 'Click a point to remove it.',
+  };
+  hint(state.forest ? hints[tool] : '');
+}
+
+function freeName(prefix) {
+  const used = new Set(state.forest.points.map((p) => p.name));
+  for (let n = 1; ; n += 1) if (!used.has(`${prefix}${n}`)) return `${prefix}${n}`;
+}
+
+async function onMapClick(event) {
+  const tool = currentTool();
+  if (!state.forest || tool === 'none') return;
+  const forest = state.forest;
+  if (tool === 'remove') {
+    const mark = event.target.closest('g.point');
+    if (!mark) return;
+    const name = mark.getAttribute('data-name');
+    const point = forest.points.find((p) => p.name === name);
+    if (!point) return;
+    await attempt(`Could not remove point ${name}`, async () => {
+      await api(`/v1/forests/${forest.id}/points/${point.id}`, { method: 'DELETE' });
+      await selectForest(forest.id, { keepPlan: true });
+      hint(`Removed ${name}. Plan again to include the change.`);
+    });
+    return;
+  }
+  const at = coordinateOf(event.currentTarget, event);
+  const typed = $('point-name').value.trim();
+  const name = typed || freeName(tool === 'high' ? 'H' : 'L');
+  const digits = at.crs === 'wgs84' ? 6 : 3;
+  const body = { name, level: tool };
+  if (at.crs === 'wgs84') {
+    body.lon = Number(at.x.toFixed(digits));
+    body.lat = Number(at.y.toFixed(digits));
+  } else {
+    body.x = Number(at.x.toFixed(digits));
+    body.y = Number(at.y.toFixed(digits));
+  }
+  await attempt(`Could not add point ${name}`, async () => {
+    await api(`/v1/forests/${forest.id}/points`, { method: 'POST', body: JSON.stringify(body) });
+    $('point-name').value = '';
+    await selectForest(forest.id, { keepPlan: true });
+    hint(`Added ${tool} point ${name}. Plan again to include it.`);
+  });
+}
+
+// ---- plans ---------------------------------------------------------------------------------
+
+function stopPolling() {
+  if (state.pollTimer) clearTimeout(state.pollTimer);
+  state.pollTimer = null;
+}
+
+async function submitPlan(event) {
+  event.preventDefault();
+  if (!state.forest) return;
+  const body = { algorithm: $('algorithm').value };
+  const seed = $('seed').value.trim();
+  if (seed !== '') body.seed = Number(seed);
+  const limit = $('time-limit').value.trim();
+  if (limit !== '') body.time_limit_s = Number(limit);
+  await attempt('Could not start planning', async () => {
+    const response = await api(`/v1/forests/${state.forest.id}/plans`, { method: 'POST', body: JSON.stringify(body) });
+    const plan = await response.json();
+    const location = response.headers.get('Location') || `/v1/plans/${plan.id}`;
+    $('result-card').hidden = true;
+    startPolling(plan.id, location);
+    await refreshPlanList();
+  });
+}
+
+function startPolling(id, location = `/v1/plans/${id}`) {
+  stopPolling();
+  state.planId = id;
+  state.lastConvergenceAt = 0;
+  $('progress').hidden = false;
+  $('plan-button').disabled = true;
+  $('cancel-plan').disabled = false;
+  const tick = async () => {
+    if (state.planId !== id) return;
+    try {
+      const plan = await apiJson(location);
+      if (state.planId !== id) return;
+      showProgress(plan);
+      if (plan.status === 'queued' || plan.status === 'running') {
+        if (plan.status === 'running' && Date.now() - state.lastConvergenceAt > CONVERGENCE_REFRESH_MS &&
+            plan.progress.generation > 0) {
+          state.lastConvergenceAt = Date.now();
+          $('chart-card').hidden = false;
+          loadSvg($('convergence-view'), `/v1/plans/${id}/convergence.svg`).catch(() => {});
+        }
+        state.pollTimer = setTimeout(tick, POLL_MS);
+        return;
+      }
+      finishPolling();
+      await showPlan(plan);
+      refreshPlanList().catch(() => {});
+    } catch (error) {
+      finishPolling();
+      showProblem(error, 'Lost track of the plan');
+    }
+  };
+  tick();
+}
+
+function finishPolling() {
+  stopPolling();
+  $('plan-button').disabled = false;
+  $('cancel-plan').disabled = true;
+  refreshHealth();
+}
+
+function showProgress(plan) {
+  const progress = plan.progress || {};
+  const percent = Math.max(0, Math.min(100, Math.round(progress.percent || 0)));
+  $('progress-fill').style.width = `${plan.status === 'succeeded' ? 100 : percent}%`;
+  $('progress').querySelector('.bar').setAttribute('aria-valuenow', String(percent));
+  const parts = [`Plan ${plan.id}: ${plan.status}`];
+  if (progress.generations) parts.push(`generation ${progress.generation} of ${progress.generations}`);
+  if (progress.best_km !== null && progress.best_km !== undefined) parts.push(`best ${progress.best_km.toFixed(2)} km`);
+  if (plan.status === 'running') parts.push(`${percent} %`);
+  $('progress-text').textContent = parts.join(' · ');
+}
+
+async function cancelPlan() {
+  if (!state.planId) return;
+  const id = state.planId;
+  $('cancel-plan').disabled = true;
+  try {
+    await api(`/v1/plans/${id}`, { method: 'DELETE' });
+    hint(`Asked plan ${id} to stop; a running plan keeps its best route so far.`);
+  } catch (error) {
+    showProblem(error, 'Could not cancel the plan');
+  }
+}
+
+async function showPlan(plan) {
+  state.planId = plan.id;
+  showProgress(plan);
+  $('progress').hidden = false;
+  $('cancel-plan').disabled = true;
+  if (plan.status === 'failed') {
+    showProblem(new ApiError('Planning failed', plan.error || 'the server gave no reason'), `Plan ${plan.id}`);
+  }
+  if (!plan.result) {
+    $('result-card').hidden = true;
+    if (plan.status === 'cancelled') hint(`Plan ${plan.id} was cancelled before it found a route.`);
+    return;
+  }
+  renderResult(plan);
+  $('tab-route').disabled = false;
+  await loadSvg($('route-view'), `/v1/plans/${plan.id}/route.svg`);
+  showTab('route');
+  $('chart-card').hidden = false;
+  await loadSvg($('convergence-view'), `/v1/plans/${plan.id}/convergence.svg`);
+}
+
+function fileStem() {
+  const name = (state.forest && state.forest.name) || 'forest';
+  const stem = name.replace(/[^A-Za-z0-9._-]/g, '-');
+  return /^\.*$/.test(stem) ? 'forest' : stem;
+}
+
+function renderResult(plan) {
+  const result = plan.result;
+  const total = $('total-km');
+  total.textContent = `${result.total_km.toFixed(2)} km`;
+  total.setAttribute('data-km', String(result.total_km));
+  const notes = [];
+  if (result.flight_minutes !== undefined) notes.push(`${Math.round(result.flight_minutes)} min flying`);
+  if (plan.partial) notes.push('best so far: the run was stopped');
+  notes.push(`plan ${plan.id}, ${plan.algorithm}, seed ${plan.seed}`);
+  $('result-note').textContent = `(${notes.join('; ')})`;
+
+  const body = $('rounds-body');
+  body.replaceChildren();
+  result.rounds.forEach((round, r) => {
+    const swatch = el('span', { class: 'swatch' });
+    swatch.style.background = ROUND_COLOURS[r % ROUND_COLOURS.length];
+    body.append(el('tr', {},
+      el('td', {}, swatch, String(r + 1)),
+      el('td', { text: round.distance_km.toFixed(2) }),
+      el('td', { text: `${round.sorties.length} × (${round.sorties.map((s) => s.length).join(' + ')} stops)` })));
+  });
+
+  const wgs84 = state.forest && state.forest.crs === 'wgs84';
+  const missions = $('missions');
+  missions.replaceChildren();
+  if (wgs84) {
+    const altitude = el('input', { id: 'alt-m', type: 'number', min: '1', max: '1000', step: 'any', value: '60' });
+    missions.append(el('h3', { text: 'Mission files (QGroundControl)' }),
+      el('label', { for: 'alt-m', text: 'Altitude above home (m)' }), altitude);
+    const list = el('ul');
+    const links = [];
+    result.rounds.forEach((round, r) => {
+      round.sorties.forEach((stops, s) => {
+        const base = `/v1/plans/${plan.id}/sorties/${r + 1}/${s + 1}`;
+        const planLink = el('a', { href: `${base}/mission.plan`, download: `${fileStem()}-r${r + 1}-s${s + 1}.plan`,
+                                   text: '.plan' });
+        const wplLink = el('a', { href: `${base}/mission.waypoints`,
+                                  download: `${fileStem()}-r${r + 1}-s${s + 1}.waypoints`, text: '.waypoints' });
+        links.push([planLink, `${base}/mission.plan`], [wplLink, `${base}/mission.waypoints`]);
+        list.append(el('li', {}, `Round ${r + 1}, sortie ${s + 1} (${stops.length} stops): `, planLink, ' ', wplLink));
+      });
+    });
+    altitude.addEventListener('input', () => {
+      const alt = encodeURIComponent(altitude.value);
+      for (const [link, path] of links) link.href = `${path}?alt_m=${alt}`;
+    });
+    missions.append(list);
+  } else {
+    missions.append(el('p', { class: 'muted',
+      text: 'Mission files and KML need a wgs84 forest (lon/lat); this one is planar (km).' }));
+  }
+
+  const stem = `${fileStem()}-plan${plan.id}`;
+  const downloads = [
+    ['GeoJSON (sorties and stops)', `/v1/plans/${plan.id}/geojson`, `${stem}.geojson`],
+    ['Route picture (SVG)', `/v1/plans/${plan.id}/route.svg`, `${stem}-route.svg`],
+    ['Convergence chart (SVG)', `/v1/plans/${plan.id}/convergence.svg`, `${stem}-convergence.svg`],
+    ['Plan document (JSON)', `/v1/plans/${plan.id}`, `${stem}.json`],
+  ];
+  if (wgs84) downloads.push(['Google Earth (KML)', `/v1/plans/${plan.id}/route.kml`, `${stem}.kml`]);
+  $('downloads').replaceChildren(...downloads.map(([text, href, download]) =>
+    el('li', {}, el('a', { href, download, text }))));
+  $('result-card').dataset.planId = String(plan.id);
+  $('result-card').hidden = false;
+}
+
+async function refreshPlanList() {
+  if (!state.forest) return;
+  const page = await apiJson(`/v1/forests/${state.forest.id}/plans?limit=20`);
+  const list = $('plan-list');
+  list.replaceChildren();
+  for (const plan of page.items) {
+    const best = plan.progress && plan.progress.best_km !== null && plan.progress.best_km !== undefined
+      ? ` · ${plan.progress.best_km.toFixed(2)} km` : '';
+    list.append(el('li', {}, el('button', {
+      type: 'button', 'aria-current': plan.id === state.planId ? 'true' : null,
+      onclick: () => attempt('Could not open the plan', async () => {
+        const full = await apiJson(`/v1/plans/${plan.id}`);
+        if (full.status === 'queued' || full.status === 'running') startPolling(full.id);
+        else await showPlan(full);
+      }),
+    }, `#${plan.id} ${plan.algorithm} seed ${plan.seed} — ${plan.status}${best}`)));
+  }
+  $('history-card').hidden = page.items.length === 0;
+}
+
+// ---- start -----------------------------------------------------------------------------------
+
+function wire() {
+  $('problem-close').addEventListener('click', clearProblem);
+  $('create-forest').addEventListener('click', createForest);
+  $('forest-file').addEventListener('change', async () => {
+    const file = $('forest-file').files[0];
+    if (file) $('forest-text').value = await file.text();
+  });
+  $('plan-form').addEventListener('submit', submitPlan);
+  $('cancel-plan').addEventListener('click', cancelPlan);
+  $('tab-forest').addEventListener('click', () => { showTab('forest'); updateTool(); });
+  $('tab-route').addEventListener('click', () => showTab('route'));
+  for (const radio of document.querySelectorAll('input[name=tool]')) radio.addEventListener('change', updateTool);
+  const key = $('api-key');
+  key.value = sessionStorage.getItem('lookout-api-key') || '';
+  key.addEventListener('change', () => {
+    if (key.value) sessionStorage.setItem('lookout-api-key', key.value);
+    else sessionStorage.removeItem('lookout-api-key');
+  });
+}
+
+window.addEventListener('DOMContentLoaded', async () => {
+  wire();
+  refreshHealth();
+  try {
+    await refreshForests();
+  } catch (error) {
+    showProblem(error, 'Could not list the forests');
+  }
+});

@@ -1,0 +1,255 @@
+#include "server/view_routes.h"
+
+#include <algorithm>
+#include <limits>
+#include <memory>
+
+#include "api/forest_json.h"
+#include "api/kml.h"
+#include "api/mission.h"
+#include "api/plan_json.h"
+#include "api/svg.h"
+#include "db/forest_store.h"
+#include "db/job_store.h"
+#include "server/error_mapping.h"
+#include "server/errors.h"
+#include "server/http_support.h"
+#include "server/static_assets.h"
+#include "server/thread_connections.h"
+
+namespace lookout::server {
+namespace {
+
+// The dashboard loads only its own files; SVGs inlined into it carry <style> elements.
+constexpr const char* kDashboardPolicy =
+    "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; object-src 'none'; "
+    "base-uri 'none'; frame-ancestors 'none'; form-action 'none'";
+// A picture opened on its own runs nothing and loads nothing.
+constexpr const char* kPicturePolicy = "default-src 'none'; style-src 'unsafe-inline'";
+
+db::JobId plan_id(const httplib::Request& request) { return db::JobId{path_id(request, 1, "plan")}; }
+
+// A stored plan read back as solver types: the forest as it was when the plan was
+// asked and the stored result (best-so-far for a stopped run).
+struct StoredPlan {
+    db::Job job;
+    solver::Forest forest;
+    solver::Plan plan;
+};
+
+StoredPlan load_plan(RouteContext& context, const httplib::Request& request) {
+    StoredPlan stored{db::JobStore(context.connections.get()).get(plan_id(request)), {}, {}};
+    if (!stored.job.result_json)
+        throw db::Conflict("plan " + std::to_string(db::raw(stored.job.id)) + " has no route yet (status " +
+                           std::string(db::to_string(stored.job.status)) + "); poll it until it has succeeded");
+    // The snapshot was accepted when the plan was asked; today's limits do not apply.
+    api::InputLimits limits;
+    limits.max_points = std::numeric_limits<std::size_t>::max();
+    limits.max_rounds = std::numeric_limits<int>::max();
+    stored.forest = api::parse_forest(stored.job.forest_json, limits);
+    stored.plan = api::plan_from_json(nlohmann::json::parse(*stored.job.result_json), stored.forest);
+    return stored;
+}
+
+void send_picture(httplib::Response& response, std::string svg) {
+    response.set_header("Content-Security-Policy", kPicturePolicy);
+    response.set_header("X-Content-Type-Options", "nosniff");
+    send_text(response, 200, std::move(svg), api::kSvgContentType);
+}
+
+void send_download(httplib::Response& response, std::string body, const char* content_type, const std::string& file) {
+    response.set_header("Content-Disposition", "attachment; filename=\"" + file + "\"");
+    response.set_header("X-Content-Type-Options", "nosniff");
+    send_text(response, 200, std::move(body), content_type);
+}
+
+const char* content_type_of(std::string_view name) {
+    const auto ends_with = [&](std::string_view suffix) {
+        return name.size() >= suffix.size() && name.substr(name.size() - suffix.size()) == suffix;
+    };
+    if (ends_with(".html")) return "text/html; charset=utf-8";
+    if (ends_with(".js")) return "text/javascript; charset=utf-8";
+    if (ends_with(".css")) return "text/css; charset=utf-8";
+    if (ends_with(".svg")) return "image/svg+xml";
+    return "application/octet-stream";
+}
+
+void send_asset(httplib::Response& response, std::string_view name) {
+    const auto assets = static_assets();
+    const auto it = std::find_if(assets.begin(), assets.end(), [&](const StaticAsset& a) { return a.name == name; });
+    if (it == assets.end()) throw db::NotFound("static file '" + std::string(name) + "'");
+    response.set_header("Cache-Control", "no-cache");
+    response.set_header("X-Content-Type-Options", "nosniff");
+    if (name.size() > 5 && name.substr(name.size() - 5) == ".html")
+        response.set_header("Content-Security-Policy", kDashboardPolicy);
+    send_text(response, 200, std::string(it->body), content_type_of(name));
+}
+
+void dashboard(RouteContext&, const httplib::Request&, httplib::Response& response) {
+    send_asset(response, "index.html");
+}
+
+void static_file(RouteContext&, const httplib::Request& request, httplib::Response& response) {
+    send_asset(response, request.matches[1].str());
+}
+
+void route_svg(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const StoredPlan stored = load_plan(context, request);
+    send_picture(response, api::route_svg(stored.forest, stored.plan));
+}
+
+// Also while the plan runs: the history so far.
+void convergence_svg(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const auto id = plan_id(request);
+    db::JobStore jobs(context.connections.get());
+    const db::Job job = jobs.get(id);
+    const std::string title = "Plan " + std::to_string(db::raw(id)) + " (" + job.algorithm + ", seed " +
+                              std::to_string(job.seed) + "): best total km per generation";
+    send_picture(response, api::convergence_svg(jobs.convergence(id), title));
+}
+
+void map_svg(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const db::StoredForest stored = db::ForestStore(context.connections.get()).get(forest_id(request));
+    send_picture(response, api::forest_svg(stored.forest));
+}
+
+std::optional<std::string> alt_m(const httplib::Request& request) {
+    if (!request.has_param("alt_m")) return std::nullopt;
+    return request.get_param_value("alt_m");
+}
+
+// The round and sortie of the path, checked against the plan: 404 for one it lacks.
+std::pair<int, int> sortie_of(const httplib::Request& request, const StoredPlan& stored) {
+    const std::int64_t round = path_id(request, 2, "round"), sortie = path_id(request, 3, "sortie");
+    const std::string where = "round " + std::to_string(round) + " of plan " + std::to_string(db::raw(stored.job.id));
+    if (round < 1 || round > static_cast<std::int64_t>(stored.plan.rounds.size())) throw db::NotFound(where);
+    const auto& sorties = stored.plan.rounds[static_cast<std::size_t>(round - 1)].sorties;
+    if (sortie < 1 || sortie > static_cast<std::int64_t>(sorties.size()))
+        throw db::NotFound("sortie " + std::to_string(sortie) + " of " + where);
+    return {static_cast<int>(round), static_cast<int>(sortie)};
+}
+
+void mission_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const api::MissionOptions options = api::parse_mission_query(alt_m(request));
+    const StoredPlan stored = load_plan(context, request);
+    if (stored.forest.crs != solver::Crs::wgs84) throw api::MissionNeedsWgs84(stored.forest, "A QGroundControl plan");
+    const auto [round, sortie] = sortie_of(request, stored);
+    send_download(response, api::qgc_plan(stored.forest, stored.plan, round, sortie, options).dump(2),
+                  api::kQgcPlanContentType, api::mission_file_name(stored.forest, round, sortie, "plan"));
+}
+
+void mission_waypoints(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const api::MissionOptions options = api::parse_mission_query(alt_m(request));
+    const StoredPlan stored = load_plan(context, request);
+    if (stored.forest.crs != solver::Crs::wgs84) throw api::MissionNeedsWgs84(stored.forest, "A QGC WPL waypoint file");
+    const auto [round, sortie] = sortie_of(request, stored);
+    send_download(response, api::qgc_waypoints(stored.forest, stored.plan, round, sortie, options),
+                  api::kWaypointsContentType, api::mission_file_name(stored.forest, round, sortie, "waypoints"));
+}
+
+void route_kml(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+    const api::MissionOptions options = api::parse_mission_query(alt_m(request));
+    const StoredPlan stored = load_plan(context, request);
+    const std::string file = api::file_stem(stored.forest) + "-plan" + std::to_string(db::raw(stored.job.id)) + ".kml";
+    send_download(response, api::route_kml(stored.forest, stored.plan, options), api::kKmlContentType, file);
+}
+
+struct ViewRoute {
+    const char* path;     // as in openapi.yaml
+    const char* pattern;  // httplib's regex
+    Handler handler;
+};
+
+constexpr ViewRoute kViewRoutes[] = {
+    {"/", "/", dashboard},
+    {"/static/{name}", R"(/static/([A-Za-z0-9][A-Za-z0-9._-]*))", static_file},
+    {"/v1/forests/{id}/map.svg", R"(/v1/forests/(\d+)/map\.svg)", map_svg},
+    {"/v1/plans/{pid}/route.svg", R"(/v1/plans/(\d+)/route\.svg)", route_svg},
+    {"/v1/plans/{pid}/convergence.svg", R"(/v1/plans/(\d+)/convergence\.svg)", convergence_svg},
+    {"/v1/plans/{pid}/route.kml", R"(/v1/plans/(\d+)/route\.kml)", route_kml},
+    {"/v1/plans/{pid}/sorties/{round}/{sortie}/mission.plan", R"(/v1/plans/(\d+)/sorties/(\d+)/(\d+)/mission\.plan)",
+     mission_plan},
+    {"/v1/plans/{pid}/sorties/{round}/{sortie}/mission.waypoints",
+     R"(/v1/plans/(\d+)/sorties/(\d+)/(\d+)/mission\.waypoints)", mission_waypoints},
+};
+
+}  // namespace
+
+CorsPolicy::CorsPolicy(std::vector<std::string> allowed_origins) : allowed_(std::move(allowed_origins)) {
+    for (auto& origin : allowed_) {
+        // Browsers never send a trailing slash; a configured one would never match.
+        while (origin.size() > 1 && origin.back() == '/') origin.pop_back();
+        any_ = any_ || origin == "*";
+    }
+}
+
+bool CorsPolicy::allows(std::string_view origin) const {
+    if (origin.empty()) return false;
+    return any_ || std::find(allowed_.begin(), allowed_.end(), origin) != allowed_.end();
+}
+
+std::vector<std::pair<std::string, std::string>> CorsPolicy::response_headers(std::string_view origin) const {
+    std::vector<std::pair<std::string, std::string>> headers;
+    // The answer differs by Origin, so caches must keep them apart.
+    if (enabled() && !any_) headers.emplace_back("Vary", "Origin");
+    if (!allows(origin)) return headers;
+    headers.emplace_back("Access-Control-Allow-Origin", any_ ? std::string("*") : std::string(origin));
+    headers.emplace_back("Access-Control-Expose-Headers", "Location, Retry-After, Content-Disposition");
+    return headers;
+}
+
+std::vector<std::pair<std::string, std::string>> CorsPolicy::preflight_headers() const {
+    return {{"Access-Control-Allow-Methods", "GET, HEAD, POST, PATCH, DELETE, OPTIONS"},
+            {"Access-Control-Allow-Headers", "Content-Type, Idempotency-Key, Authorization"},
+            {"Access-Control-Max-Age", "600"}};
+}
+
+std::vector<RouteInfo> view_route_table() {
+    std::vector<RouteInfo> table;
+    for (const auto& route : kViewRoutes) table.push_back({"GET", route.path});
+    return table;
+}
+
+void register_view_routes(httplib::Server& server, RouteContext& context, const ViewOptions& options) {
+    for (const auto& route : kViewRoutes) {
+        server.Get(route.pattern, [&context, handler = route.handler](const httplib::Request& request,
+                                                                      httplib::Response& response) {
+            handler(context, request, response);
+        });
+        const auto refuse = [](const httplib::Request&, httplib::Response&) { throw MethodNotAllowed("GET, HEAD"); };
+        server.Post(route.pattern, refuse);
+        server.Put(route.pattern, refuse);
+        server.Patch(route.pattern, refuse);
+        server.Delete(route.pattern, refuse);
+    }
+
+    auto cors = std::make_shared<const CorsPolicy>(options.cors_origins);
+    // Preflight for every path. A plain OPTIONS (no Origin) gets the methods we take.
+    server.Options(R"(.*)", [cors](const httplib::Request& request, httplib::Response& response) {
+        const std::string origin = request.get_header_value("Origin");
+        if (!origin.empty() && request.has_header("Access-Control-Request-Method") && !cors->allows(origin)) {
+            api::Problem problem = problem_for_status(403);
+            // Echo the origin only when it is plain ASCII: the body must stay valid UTF-8.
+            const bool printable = std::all_of(origin.begin(), origin.end(),
+                                               [](unsigned char c) { return c >= 0x20 && c < 0x7f; });
+            problem.detail = "origin " + (printable ? origin : std::string("(unprintable)")) +
+                             " may not call this API from a browser; the server admits the origins given with "
+                             "--cors-origin";
+            send_problem(response, {problem, {}});
+            return;
+        }
+        if (cors->allows(origin))
+            for (auto& [name, value] : cors->preflight_headers()) response.set_header(name, value);
+        response.set_header("Allow", "GET, HEAD, POST, PATCH, DELETE, OPTIONS");
+        response.status = 204;
+    });
+    // After routing and error mapping, just before the headers go out: every answer,
+    // a 404 or a problem+json included, carries the CORS headers.
+    server.set_post_routing_handler([cors](const httplib::Request& request, httplib::Response& response) {
+        if (!cors->enabled()) return;
+        for (auto& [name, value] : cors->response_headers(request.get_header_value("Origin")))
+            response.set_header(name, value);
+    });
+}
+
+}  // namespace lookout::server

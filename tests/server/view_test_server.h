@@ -1,0 +1,78 @@
+#pragma once
+// A server for the view-route tests wired as App wires one (error mapping, the API
+// routes, a worker), plus register_view_routes with the CORS origins a test asks for.
+// It does not need App to call register_view_routes, so these tests run before and
+// after that hook exists.
+
+#include <Eigen/Core>  // before httplib.h (see server/http_support.h)
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "db/migrations.h"
+#include "db/sqlite.h"
+#include "server/config.h"
+#include "server/error_mapping.h"
+#include "server/job_queue.h"
+#include "server/routes.h"
+#include "server/thread_connections.h"
+#include "server/view_routes.h"
+#include "tests/support/temp_dir.h"
+
+namespace lookout::testing {
+
+class ViewServer {
+  public:
+    explicit ViewServer(std::vector<std::string> cors_origins = {}) {
+        // As test_config: quiet unless LOOKOUT_TEST_LOG asks for more.
+        const char* level = std::getenv("LOOKOUT_TEST_LOG");
+        spdlog::set_level(spdlog::level::from_str(level ? level : "warn"));
+        config_.db_path = dir_.file("lookout.db");
+        {
+            db::Connection connection(config_.db_path);
+            db::migrate(connection);
+        }
+        connections_ = std::make_unique<server::ThreadConnections>(config_.db_path);
+        queue_ = std::make_unique<server::JobQueue>(server::JobQueueOptions{
+            config_.db_path, 1, std::chrono::milliseconds(100), std::chrono::milliseconds(30000), "view-test"});
+        context_ = std::make_unique<server::RouteContext>(server::RouteContext{config_, *connections_, *queue_});
+        server::install_error_mapping(http_);
+        server::register_routes(http_, *context_);
+        server::register_view_routes(http_, *context_, {std::move(cors_origins)});
+        port_ = http_.bind_to_any_port("127.0.0.1");
+        queue_->start();
+        listener_ = std::thread([this] { http_.listen_after_bind(); });
+        while (!http_.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ~ViewServer() {
+        http_.stop();
+        listener_.join();
+        queue_->stop();
+    }
+    ViewServer(const ViewServer&) = delete;
+    ViewServer& operator=(const ViewServer&) = delete;
+
+    std::unique_ptr<httplib::Client> client() const {
+        auto client = std::make_unique<httplib::Client>("127.0.0.1", port_);
+        client->set_read_timeout(30, 0);
+        return client;
+    }
+
+  private:
+    TempDir dir_;
+    server::Config config_;
+    std::unique_ptr<server::ThreadConnections> connections_;
+    std::unique_ptr<server::JobQueue> queue_;
+    std::unique_ptr<server::RouteContext> context_;
+    httplib::Server http_;
+    std::thread listener_;
+    int port_ = 0;
+};
+
+}  // namespace lookout::testing
