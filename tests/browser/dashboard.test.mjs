@@ -1,0 +1,198 @@
+// The dashboard in a real browser: Debian's headless Chromium driven by playwright-core.
+// Starts `lookout serve` on a free port with a fresh database (or uses LOOKOUT_URL),
+// creates a forest from bench/instances/case3-s01.json through the page, plans it, waits
+// for success, checks the drawn route and the total against the API, edits points by
+// clicking on the map, and saves screenshots for people to look at.
+//
+//   LOOKOUT_BINARY=build/lookout LOOKOUT_SCREENSHOT_DIR=build node --test tests/browser/dashboard.test.mjs
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { mkdtempSync, rmSync, mkdirSync, existsSync } from 'node:fs';
+import { createServer } from 'node:net';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
+const buildDir = process.env.LOOKOUT_BUILD_DIR || path.join(repo, 'build');
+const binary = process.env.LOOKOUT_BINARY || path.join(buildDir, 'lookout');
+const screenshots = process.env.LOOKOUT_SCREENSHOT_DIR || buildDir;
+const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+const forestFile = path.join(repo, 'bench', 'instances', 'case3-s01.json');
+const PLAN_TIMEOUT_MS = 180_000;
+
+let baseUrl = process.env.LOOKOUT_URL || '';
+let server = null;
+let serverLog = '';
+let scratch = null;
+let context = null;
+
+function freePort() {
+  return new Promise((resolve, reject) => {
+    const probe = createServer();
+    probe.once('error', reject);
+    probe.listen(0, '127.0.0.1', () => {
+      const { port } = probe.address();
+      probe.close(() => resolve(port));
+    });
+  });
+}
+
+async function waitForHealth(url, deadlineMs) {
+  const deadline = Date.now() + deadlineMs;
+  let last = null;
+  while (Date.now() < deadline) {
+    if (server && server.exitCode !== null) throw new Error(`lookout serve exited with ${server.exitCode}:\n${serverLog}`);
+    try {
+      const response = await fetch(`${url}/v1/health`);
+      if (response.ok) return;
+      last = new Error(`health answered ${response.status}`);
+    } catch (error) {
+      last = error;
+    }
+    await new Promise((resolve) => setTimeout(resolve, 100));
+  }
+  throw new Error(`the server at ${url} did not become healthy: ${last && last.message}\n${serverLog}`);
+}
+
+async function apiJson(pathname) {
+  const response = await fetch(`${baseUrl}${pathname}`);
+  assert.equal(response.status, 200, `GET ${pathname}`);
+  return response.json();
+}
+
+before(async () => {
+  scratch = mkdtempSync(path.join(tmpdir(), 'lookout-browser-'));
+  if (!baseUrl) {
+    assert.ok(existsSync(binary), `no lookout binary at ${binary} (set LOOKOUT_BINARY or LOOKOUT_BUILD_DIR)`);
+    const port = await freePort();
+    server = spawn(binary, ['serve', '--host', '127.0.0.1', '--port', String(port),
+                            '--db', path.join(scratch, 'lookout.db'), '--log-level', 'warn'],
+                   { stdio: ['ignore', 'pipe', 'pipe'] });
+    const keep = (chunk) => { serverLog = (serverLog + chunk).slice(-20_000); };
+    server.stdout.on('data', keep);
+    server.stderr.on('data', keep);
+    baseUrl = `http://127.0.0.1:${port}`;
+  }
+  await waitForHealth(baseUrl, 20_000);
+  // A fresh profile each run, so nothing cached or stored leaks between runs.
+  context = await chromium.launchPersistentContext(path.join(scratch, 'profile'), {
+    executablePath: chromiumPath,
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
+           '--disable-component-update', '--disable-sync', '--no-first-run'],
+    viewport: { width: 1280, height: 800 },
+  });
+});
+
+after(async () => {
+  if (context) await context.close();
+  if (server && server.exitCode === null) {
+    server.kill('SIGTERM');
+    await new Promise((resolve) => {
+      const timer = setTimeout(() => { server.kill('SIGKILL'); resolve(); }, 15_000);
+      server.once('exit', () => { clearTimeout(timer); resolve(); });
+    });
+  }
+  if (scratch) rmSync(scratch, { recursive: true, force: true });
+});
+
+// Fails the test on any uncaught page error or console error.
+function watch(page) {
+  const problems = [];
+  page.on('pageerror', (error) => problems.push(`page error: ${error.message}`));
+  page.on('console', (message) => {
+    if (message.type() === 'error') problems.push(`console error: ${message.text()}`);
+  });
+  return problems;
+}
+
+test('dashboard: create a forest, plan it, see the route and the same total as the API', async () => {
+  const page = context.pages()[0] || await context.newPage();
+  const problems = watch(page);
+  await page.goto(`${baseUrl}/`);
+  await page.waitForSelector('#health:not(:has-text("connecting"))');
+
+  // A bad document: the API's words reach the user.
+  await page.click('#create-details > summary');
+  await page.fill('#forest-text', '{"name": "broken", "points": []}');
+  await page.click('#create-forest');
+  await page.waitForSelector('#problem:not([hidden])');
+  const problemText = await page.textContent('#problem');
+  assert.match(problemText, /Could not create the forest/);
+  assert.match(problemText, /\/base/, 'the field error names the missing base');
+  await page.click('#problem-close');
+  problems.length = 0;  // Chromium logs the refused request itself; that one was meant.
+
+  // The shared instance, uploaded as a file.
+  await page.setInputFiles('#forest-file', forestFile);
+  await page.waitForFunction(() => document.getElementById('forest-text').value.includes('case3-s01'));
+  await page.click('#create-forest');
+  await page.waitForSelector('#map-title:has-text("case3-s01")');
+  await page.waitForSelector('#forest-view svg g.point');
+  assert.equal(await page.locator('#forest-view svg g.point').count(), 60);
+
+  await page.selectOption('#algorithm', 'memetic');
+  await page.fill('#seed', '7');
+  await page.fill('#time-limit', '3');
+  await page.click('#plan-button');
+  await page.waitForSelector('#progress:not([hidden])');
+  await page.waitForSelector('#result-card:not([hidden])', { timeout: PLAN_TIMEOUT_MS });
+  await page.waitForSelector('#route-view svg path.sortie');
+
+  const planId = await page.getAttribute('#result-card', 'data-plan-id');
+  const plan = await apiJson(`/v1/plans/${planId}`);
+  assert.equal(plan.status, 'succeeded');
+  assert.equal(plan.seed, 7);
+  const shown = (await page.textContent('#total-km')).trim();
+  assert.equal(shown, `${plan.result.total_km.toFixed(2)} km`);
+  const sorties = plan.result.rounds.reduce((n, round) => n + round.sorties.length, 0);
+  assert.equal(await page.locator('#route-view svg path.sortie').count(), sorties);
+  assert.equal(await page.locator('#rounds-body tr').count(), plan.result.rounds.length);
+  assert.ok(await page.locator('#convergence-view svg path.curve').count() === 1, 'the convergence chart is drawn');
+  assert.ok(await page.locator('#downloads a[href$="/geojson"]').count() === 1);
+  assert.ok(await page.locator('#downloads a[href$="/route.svg"]').count() === 1);
+
+  mkdirSync(screenshots, { recursive: true });
+  await page.screenshot({ path: path.join(screenshots, 'dashboard-desktop.png') });
+
+  // Edit by clicking: add a low point in the middle of the map, then remove it again.
+  await page.click('#tab-forest');
+  await page.check('input[name=tool][value=low]');
+  await page.fill('#point-name', 'Clicked');
+  const box = await page.locator('#forest-view svg .frame').boundingBox();
+  const at = { x: box.x + box.width * 0.52, y: box.y + box.height * 0.47 };
+  await page.mouse.click(at.x, at.y);
+  await page.waitForSelector('#forest-view svg g.point[data-name="Clicked"]');
+  const forest = await apiJson(`/v1/forests/${plan.forest_id}`);
+  const clicked = forest.points.find((p) => p.name === 'Clicked');
+  assert.ok(clicked && clicked.level === 'low', 'the clicked point is stored as a low point');
+  assert.ok(clicked.x > 0 && clicked.x < 60 && clicked.y > 0 && clicked.y < 60, `inside the forest: ${clicked.x}, ${clicked.y}`);
+  await page.check('input[name=tool][value=remove]');
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction(() => !document.querySelector('#forest-view svg g.point[data-name="Clicked"]'));
+  assert.equal((await apiJson(`/v1/forests/${plan.forest_id}`)).points.length, 60);
+
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('dashboard: a narrow phone screen shows the same plan without sideways scrolling', async () => {
+  const page = await context.newPage();
+  const problems = watch(page);
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.goto(`${baseUrl}/`);
+  await page.click('#forest-list li .pick');
+  await page.waitForSelector('#history-card:not([hidden]) #plan-list button');
+  await page.click('#plan-list button');
+  await page.waitForSelector('#route-view svg path.sortie');
+  const widths = await page.evaluate(() => ({ page: document.documentElement.scrollWidth, view: window.innerWidth }));
+  assert.ok(widths.page <= widths.view, `the page is ${widths.page} px wide on a ${widths.view} px screen`);
+  const map = await page.locator('#route-view svg').boundingBox();
+  assert.ok(map.width > 300 && map.width <= 390, `the route fills the screen width (${map.width} px)`);
+  await page.screenshot({ path: path.join(screenshots, 'dashboard-phone.png'), fullPage: true });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
