@@ -16,6 +16,7 @@
 #include "server/job_queue.h"
 #include "server/routes.h"
 #include "server/thread_connections.h"
+#include "server/view_routes.h"
 
 namespace lookout::server {
 namespace {
@@ -79,6 +80,7 @@ void App::configure_http() {
         spdlog::info("{} {} {} {:.1f}ms", request.method, request.path, response.status, ms);
     });
     register_routes(http, *context_);
+    register_view_routes(http, *context_, ViewOptions{});  // issue 4; cors_origins once Config has them
 }
 
 void App::start() {
