@@ -1,5 +1,898 @@
+# Lookout REST API v1: the contract, served by the binary at GET /openapi.yaml.
+#
+# Conventions this file keeps so that tests/server/openapi_test.cpp can read it without
+# a YAML library: paths sit at indent 2, methods at indent 4, and every request example
+# is one line of JSON (valid YAML flow style) under
+#   requestBody: content: <media type>: examples: <name>: value: {...}
+# The test checks that every route the server registers is listed here, and sends each
+# request example to a real server expecting a 2xx answer.
 openapi: 3.1.0
 info:
-  title: Lookout
+  title: Lookout forest patrol planner
   version: 0.1.0
-paths: {}
+  summary: Plans daily forest-fire UAV patrols (high points every round, low points once a day).
+  description: |
+    Forests (a base station plus inspection points) are stored in SQLite. A plan request
+    is queued and answered with 202 Accepted; workers solve it in the background (two by
+    default). Poll the plan until its status is succeeded, failed or cancelled. Results
+    are plan documents (total_km, rounds, sorties of point names) and GeoJSON.
+
+    Errors are application/problem+json (RFC 9457) with an `errors` list of
+    `{pointer, detail}` naming the offending fields by JSON pointer.
+  license:
+    name: Proprietary
+servers:
+  - url: http://127.0.0.1:8080
+tags:
+  - name: service
+  - name: forests
+  - name: points
+  - name: plans
+
+paths:
+  /v1/health:
+    get:
+      tags: [service]
+      operationId: getHealth
+      summary: Liveness, version, queue depth and workers
+      responses:
+        "200":
+          description: The service is up.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Health"}
+              examples:
+                ok:
+                  value: {"status": "ok", "version": "0.1.0", "queue_depth": 0, "running": 1, "workers": 2, "max_queue": 1000}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
+
+  /openapi.yaml:
+    get:
+      tags: [service]
+      operationId: getOpenApi
+      summary: This document
+      responses:
+        "200":
+          description: The OpenAPI 3.1 contract, compiled into the binary.
+          content:
+            application/yaml:
+              schema: {type: string}
+
+  /v1/forests:
+    get:
+      tags: [forests]
+      operationId: listForests
+      summary: List forests, oldest first
+      parameters:
+        - $ref: "#/components/parameters/Limit"
+        - $ref: "#/components/parameters/Cursor"
+      responses:
+        "200":
+          description: One page of forests.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/ForestPage"}
+              examples:
+                page:
+                  value: {"items": [{"id": 1, "name": "case3-s01", "crs": "planar", "rounds": 2, "point_count": 60, "created_at": "2024-06-01T05:00:00.000Z", "updated_at": "2024-06-01T05:00:00.000Z", "links": {"self": "/v1/forests/1"}}], "next_cursor": null}
+        "400": {$ref: "#/components/responses/BadRequest"}
+    post:
+      tags: [forests]
+      operationId: createForest
+      summary: Create a forest from a forest document or a GeoJSON FeatureCollection
+      description: |
+        The forest document is the format of bench/instances (`../shared/bench/FORMAT.md`),
+        accepted as is; read-only fields of a served forest (id, created_at, updated_at,
+        points[].id) are ignored, so a forest read from the API can be sent back.
+        With Content-Type application/geo+json the body is a FeatureCollection of Point
+        features: one with properties.role = "base", the others with properties.name and
+        properties.level; "name", "rounds" and "uav" may be foreign members, and
+        "crs": "planar-km" marks planar coordinates in km (otherwise [lon, lat] WGS84).
+        Every point must be reachable within the UAV limits (422 otherwise).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/ForestInput"}
+            examples:
+              planar:
+                summary: A small planar forest (x, y in km)
+                value: {"name": "ridge", "crs": "planar", "base": {"x": 0, "y": 0}, "rounds": 2, "uav": {"max_leg_km": 100}, "points": [{"name": "H1", "level": "high", "x": 12.5, "y": 40.1}, {"name": "L1", "level": "low", "x": 3.2, "y": 7.7}, {"name": "L2", "level": "low", "x": 20.0, "y": 15.5}]}
+              wgs84:
+                summary: A WGS84 forest with a battery limit and a speed
+                value: {"name": "black-forest", "crs": "wgs84", "base": {"lon": 8.3, "lat": 48.55}, "rounds": 2, "uav": {"max_leg_km": 100, "max_sortie_km": 120, "speed_kmh": 54}, "points": [{"name": "T1", "level": "high", "lon": 8.35092, "lat": 48.59987}, {"name": "T2", "level": "low", "lon": 8.12116, "lat": 48.59943}]}
+          application/geo+json:
+            schema: {$ref: "#/components/schemas/FeatureCollection"}
+            examples:
+              collection:
+                summary: The same kind of forest as GeoJSON (lon, lat)
+                value: {"type": "FeatureCollection", "name": "from-qgis", "rounds": 2, "features": [{"type": "Feature", "geometry": {"type": "Point", "coordinates": [8.3, 48.55]}, "properties": {"role": "base"}}, {"type": "Feature", "geometry": {"type": "Point", "coordinates": [8.35, 48.6]}, "properties": {"name": "T1", "level": "high"}}, {"type": "Feature", "geometry": {"type": "Point", "coordinates": [8.12, 48.59]}, "properties": {"name": "T2", "level": "low"}}]}
+      responses:
+        "201":
+          description: Created; the stored forest with its id and point ids.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Forest"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "411": {$ref: "#/components/responses/LengthRequired"}
+        "413": {$ref: "#/components/responses/PayloadTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+
+  /v1/forests/{id}:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+    get:
+      tags: [forests]
+      operationId: getForest
+      summary: One forest with all its points
+      responses:
+        "200":
+          description: The forest document plus id, timestamps and point ids.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Forest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    patch:
+      tags: [forests]
+      operationId: patchForest
+      summary: Change name, rounds or UAV limits
+      description: |
+        Only the fields present change; `uav` replaces the limits as a whole. A change
+        that strands a point (a shorter max_leg_km) is refused with 422 and writes nothing.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/ForestPatch"}
+            examples:
+              rename:
+                value: {"name": "ridge (summer)"}
+              three_rounds:
+                value: {"rounds": 3, "uav": {"max_leg_km": 120}}
+          application/merge-patch+json:
+            schema: {$ref: "#/components/schemas/ForestPatch"}
+      responses:
+        "200":
+          description: The changed forest.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Forest"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+    delete:
+      tags: [forests]
+      operationId: deleteForest
+      summary: Delete a forest, its points and its finished plans
+      responses:
+        "204": {description: Deleted.}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: A plan of this forest is queued or running; cancel it first.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+
+  /v1/forests/{id}/points:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+    get:
+      tags: [points]
+      operationId: listPoints
+      summary: The points of a forest
+      responses:
+        "200":
+          description: Every point, in creation order.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [items]
+                properties:
+                  items: {type: array, items: {$ref: "#/components/schemas/Point"}}
+        "404": {$ref: "#/components/responses/NotFound"}
+    post:
+      tags: [points]
+      operationId: createPoint
+      summary: Add a point
+      description: Coordinates as the forest's crs names them (x, y or lon, lat).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/PointInput"}
+            examples:
+              low:
+                value: {"name": "W1", "level": "low", "x": 6.5, "y": 2.25}
+      responses:
+        "201":
+          description: The stored point.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Point"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The forest already has a point of this name.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+
+  /v1/forests/{id}/points/{pid}:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+      - $ref: "#/components/parameters/PointId"
+    get:
+      tags: [points]
+      operationId: getPoint
+      summary: One point
+      responses:
+        "200":
+          description: The point.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Point"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    patch:
+      tags: [points]
+      operationId: patchPoint
+      summary: Change a point's name, level or coordinates
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/PointPatch"}
+            examples:
+              promote:
+                value: {"level": "high"}
+          application/merge-patch+json:
+            schema: {$ref: "#/components/schemas/PointPatch"}
+      responses:
+        "200":
+          description: The changed point.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Point"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: Another point of the forest has this name.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+    delete:
+      tags: [points]
+      operationId: deletePoint
+      summary: Remove a point
+      responses:
+        "204": {description: Deleted.}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+  /v1/forests/{id}/geojson:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+    get:
+      tags: [forests]
+      operationId: getForestGeoJson
+      summary: The forest as a GeoJSON FeatureCollection (RFC 7946)
+      description: |
+        The base (properties.role = "base") and every point (role "point", name, level)
+        as Point features; [lon, lat] for wgs84 forests, [x, y] in km for planar ones with
+        the foreign member "crs": "planar-km". The collection can be POSTed back.
+      responses:
+        "200":
+          description: The FeatureCollection.
+          content:
+            application/geo+json:
+              schema: {$ref: "#/components/schemas/FeatureCollection"}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+  /v1/forests/{id}/plans:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+    get:
+      tags: [plans]
+      operationId: listForestPlans
+      summary: The plans of one forest
+      parameters:
+        - $ref: "#/components/parameters/Status"
+        - $ref: "#/components/parameters/Limit"
+        - $ref: "#/components/parameters/Cursor"
+      responses:
+        "200":
+          description: One page of plans, oldest first, without their results.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/PlanPage"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    post:
+      tags: [plans]
+      operationId: createPlan
+      summary: Ask for a plan (queued, solved in the background)
+      description: |
+        Every field is optional; an empty body means the memetic search with seed 1 and
+        its default budget. The plan keeps a snapshot of the forest as it is now. The
+        same forest, options and seed give the same plan, byte for byte, unless a time
+        limit cuts the run. With an Idempotency-Key header a retry returns the plan the
+        first request made (Idempotent-Replayed: true); the same key with another
+        request is 409. `exact` is refused (422) for forests above its size limit, a
+        full queue is 503 with Retry-After.
+      parameters:
+        - name: Idempotency-Key
+          in: header
+          required: false
+          description: 1 to 200 printable ASCII characters, unique per forest.
+          schema: {type: string, maxLength: 200}
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/PlanRequest"}
+            examples:
+              defaults:
+                summary: The memetic search with its defaults
+                value: {}
+              paper:
+                summary: The paper's MSGA with its protocol
+                value: {"algorithm": "msga", "seed": 7, "population": 20, "generations": 200}
+              quick:
+                summary: A quick memetic run capped at two seconds
+                value: {"algorithm": "memetic", "seed": 1, "generations": 50, "time_limit_s": 2}
+      responses:
+        "202":
+          description: Accepted and queued; poll the Location.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+            Retry-After: {$ref: "#/components/headers/RetryAfter"}
+            Idempotent-Replayed:
+              description: "true when an earlier request with the same Idempotency-Key made this plan."
+              schema: {type: string, enum: ["true"]}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Plan"}
+              examples:
+                queued:
+                  value: {"id": 12, "forest_id": 1, "status": "queued", "algorithm": "msga", "seed": 7, "options": {"population": 20, "generations": 200, "time_limit_s": null}, "progress": {"generation": 0, "generations": 200, "best_km": null, "percent": 0}, "created_at": "2024-06-01T05:00:00.000Z", "started_at": null, "finished_at": null, "error": null, "partial": false, "cancel_requested": false, "attempts": 0, "links": {"self": "/v1/plans/12", "forest": "/v1/forests/1", "geojson": "/v1/plans/12/geojson", "convergence": "/v1/plans/12/convergence"}, "result": null}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The Idempotency-Key was used for a different request.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+        "503": {$ref: "#/components/responses/QueueFull"}
+
+  /v1/plans:
+    get:
+      tags: [plans]
+      operationId: listPlans
+      summary: All plans, filtered
+      parameters:
+        - name: forest_id
+          in: query
+          required: false
+          schema: {type: integer, minimum: 0}
+        - $ref: "#/components/parameters/Status"
+        - $ref: "#/components/parameters/Limit"
+        - $ref: "#/components/parameters/Cursor"
+      responses:
+        "200":
+          description: One page of plans, oldest first, without their results.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/PlanPage"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+
+  /v1/plans/{pid}:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+    get:
+      tags: [plans]
+      operationId: getPlan
+      summary: Status, progress and, once succeeded, the result
+      responses:
+        "200":
+          description: |
+            The plan. `result` is the plan document that
+            ../shared/tools/validate_solution.py checks against the forest; a cancelled
+            running plan keeps its best-so-far result with "partial": true.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Plan"}
+              examples:
+                succeeded:
+                  value: {"id": 12, "forest_id": 1, "status": "succeeded", "algorithm": "memetic", "seed": 1, "options": {"population": null, "generations": 50, "time_limit_s": null}, "progress": {"generation": 50, "generations": 50, "best_km": 468.08, "percent": 100}, "created_at": "2024-06-01T05:00:00.000Z", "started_at": "2024-06-01T05:00:00.010Z", "finished_at": "2024-06-01T05:00:00.410Z", "error": null, "partial": false, "cancel_requested": false, "attempts": 1, "links": {"self": "/v1/plans/12", "forest": "/v1/forests/1", "geojson": "/v1/plans/12/geojson", "convergence": "/v1/plans/12/convergence"}, "result": {"total_km": 118.31, "rounds": [{"round": 1, "distance_km": 67.41, "sorties": [["H1", "L3", "H2"]], "sortie_km": [67.41]}, {"round": 2, "distance_km": 50.9, "sorties": [["H2", "L1", "H1"]], "sortie_km": [50.9]}]}}
+        "404": {$ref: "#/components/responses/NotFound"}
+    delete:
+      tags: [plans]
+      operationId: cancelPlan
+      summary: Cancel a plan
+      description: |
+        A queued plan is cancelled at once and never runs (200). A running plan is asked
+        to stop (202); it stops within a second and keeps its best plan so far, marked
+        "partial": true. A finished plan is 409.
+      responses:
+        "200":
+          description: Cancelled before it ran.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Plan"}
+        "202":
+          description: Stopping; poll the plan until its status is cancelled.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Plan"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The plan has already finished.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+
+  /v1/plans/{pid}/cancel:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+    post:
+      tags: [plans]
+      operationId: cancelPlanPost
+      summary: Cancel a plan (the same as DELETE /v1/plans/{pid})
+      responses:
+        "200":
+          description: Cancelled before it ran.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Plan"}
+        "202":
+          description: Stopping; poll the plan until its status is cancelled.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Plan"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The plan has already finished.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+
+  /v1/plans/{pid}/geojson:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+    get:
+      tags: [plans]
+      operationId: getPlanGeoJson
+      summary: The plan as a GeoJSON FeatureCollection
+      description: |
+        One LineString per sortie (properties round, sortie, distance_km; base -> stops ->
+        base) and Point features for the base (role "base") and every stop (role "stop",
+        name, level, round, sortie, order). [lon, lat] for wgs84 forests; [x, y] in km for
+        planar ones, with the foreign member "crs": "planar-km". `layer` keeps one
+        geometry type (QGIS wants one type per layer).
+      parameters:
+        - name: layer
+          in: query
+          required: false
+          schema: {type: string, enum: [all, points, sorties], default: all}
+      responses:
+        "200":
+          description: The FeatureCollection.
+          content:
+            application/geo+json:
+              schema: {$ref: "#/components/schemas/FeatureCollection"}
+              examples:
+                planar:
+                  value: {"type": "FeatureCollection", "name": "ridge", "total_km": 20.1, "crs": "planar-km", "plan_id": 12, "features": [{"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[0, 0], [3.2, 7.7], [0, 0]]}, "properties": {"round": 1, "sortie": 1, "distance_km": 16.68, "stops": 1}}, {"type": "Feature", "geometry": {"type": "Point", "coordinates": [0, 0]}, "properties": {"role": "base"}}, {"type": "Feature", "geometry": {"type": "Point", "coordinates": [3.2, 7.7]}, "properties": {"role": "stop", "name": "L1", "level": "low", "round": 1, "sortie": 1, "order": 1}}]}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The plan has no result yet.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+
+  /v1/plans/{pid}/convergence:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+    get:
+      tags: [plans]
+      operationId: getPlanConvergence
+      summary: Best total km after each generation
+      responses:
+        "200":
+          description: The convergence history (empty until the plan has finished).
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Convergence"}
+              examples:
+                history:
+                  value: {"plan_id": 12, "status": "succeeded", "generations": 4, "best_km": [131.2, 125.9, 121.4, 118.31]}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+components:
+  parameters:
+    ForestId:
+      name: id
+      in: path
+      required: true
+      schema: {type: integer, minimum: 1}
+    PointId:
+      name: pid
+      in: path
+      required: true
+      schema: {type: integer, minimum: 1}
+    PlanId:
+      name: pid
+      in: path
+      required: true
+      schema: {type: integer, minimum: 1}
+    Limit:
+      name: limit
+      in: query
+      required: false
+      schema: {type: integer, minimum: 1, maximum: 200, default: 50}
+    Cursor:
+      name: cursor
+      in: query
+      required: false
+      description: The next_cursor of the previous page (opaque).
+      schema: {type: string}
+    Status:
+      name: status
+      in: query
+      required: false
+      schema: {$ref: "#/components/schemas/PlanStatus"}
+
+  headers:
+    Location:
+      description: The path of the resource.
+      schema: {type: string}
+    RetryAfter:
+      description: Seconds to wait before polling (202) or retrying (503).
+      schema: {type: integer}
+
+  responses:
+    BadRequest:
+      description: Malformed JSON, wrong types, unknown fields or a bad query parameter.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+          examples:
+            field:
+              value: {"type": "urn:lookout:problem:invalid-fields", "title": "Invalid forest", "status": 400, "detail": "/points/1/level: must be \"high\" or \"low\"", "errors": [{"pointer": "/points/1/level", "detail": "must be \"high\" or \"low\""}]}
+    NotFound:
+      description: No such forest, point, plan or path.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+          examples:
+            forest:
+              value: {"type": "about:blank", "title": "Not Found", "status": 404, "detail": "forest 42 does not exist"}
+    MethodNotAllowed:
+      description: The path exists but not for this method; Allow lists those it takes.
+      headers:
+        Allow:
+          schema: {type: string}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    LengthRequired:
+      description: A chunked body; send Content-Length.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    PayloadTooLarge:
+      description: The body exceeds the server's limit (8 MiB by default).
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    UnsupportedMediaType:
+      description: A Content-Type this route does not read, or a Content-Encoding.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    Unprocessable:
+      description: |
+        Well-formed but cannot be planned: an unreachable point, rounds out of range,
+        duplicate names in one document, a forest too large for `exact`, options out of
+        range.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+          examples:
+            unreachable:
+              value: {"type": "urn:lookout:problem:invalid-fields", "title": "Forest cannot be planned", "status": 422, "detail": "/points/3: point L3 is 140.2 km from the base; max_leg_km is 100", "errors": [{"pointer": "/points/3", "detail": "point L3 is 140.2 km from the base; max_leg_km is 100"}]}
+    QueueFull:
+      description: Too many plans are queued; retry after Retry-After seconds.
+      headers:
+        Retry-After: {$ref: "#/components/headers/RetryAfter"}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+
+  schemas:
+    Health:
+      type: object
+      required: [status, version, queue_depth, running, workers]
+      properties:
+        status: {type: string, enum: [ok]}
+        version: {type: string}
+        queue_depth: {type: integer, description: Plans queued.}
+        running: {type: integer, description: Plans being solved by this process.}
+        workers: {type: integer}
+        max_queue: {type: integer}
+
+    Level: {type: string, enum: [high, low]}
+    Crs: {type: string, enum: [planar, wgs84], default: planar}
+    PlanStatus: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
+    Algorithm:
+      type: string
+      enum: [ga, msga, msga-mutation, msga-crossover, memetic, exact]
+      default: memetic
+      description: |
+        ga: the paper's baseline GA; msga: the paper's MSGA; msga-mutation and
+        msga-crossover: one of its improvements each; memetic: genetic search with local
+        search (best plans); exact: dynamic programming, proven optimum, small forests only.
+
+    Coord:
+      description: "{x, y} in km for planar forests, {lon, lat} in degrees for wgs84 ones."
+      oneOf:
+        - type: object
+          required: [x, y]
+          properties: {x: {type: number}, y: {type: number}}
+          additionalProperties: false
+        - type: object
+          required: [lon, lat]
+          properties: {lon: {type: number, minimum: -180, maximum: 180}, lat: {type: number, minimum: -90, maximum: 90}}
+          additionalProperties: false
+
+    Uav:
+      type: object
+      additionalProperties: false
+      properties:
+        max_leg_km: {type: number, exclusiveMinimum: 0, description: Longest single leg.}
+        max_sortie_km: {type: number, exclusiveMinimum: 0, description: Longest flight base -> base; longer rounds split into sorties.}
+        speed_kmh: {type: number, exclusiveMinimum: 0, description: Gives flight_minutes in results.}
+
+    PointInput:
+      type: object
+      required: [name, level]
+      description: A point with x, y (planar) or lon, lat (wgs84), as the forest's crs says.
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        level: {$ref: "#/components/schemas/Level"}
+        x: {type: number}
+        y: {type: number}
+        lon: {type: number}
+        lat: {type: number}
+
+    Point:
+      allOf:
+        - $ref: "#/components/schemas/PointInput"
+        - type: object
+          required: [id]
+          properties:
+            id: {type: integer}
+            forest_id: {type: integer}
+
+    ForestInput:
+      type: object
+      required: [name, base, points]
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        crs: {$ref: "#/components/schemas/Crs"}
+        base: {$ref: "#/components/schemas/Coord"}
+        rounds: {type: integer, minimum: 1, default: 2, description: Flights per day.}
+        uav: {$ref: "#/components/schemas/Uav"}
+        points:
+          type: array
+          maxItems: 5000
+          items: {$ref: "#/components/schemas/PointInput"}
+
+    Forest:
+      allOf:
+        - $ref: "#/components/schemas/ForestInput"
+        - type: object
+          required: [id, created_at, updated_at]
+          properties:
+            id: {type: integer}
+            created_at: {type: string, format: date-time}
+            updated_at: {type: string, format: date-time}
+            points:
+              type: array
+              items: {$ref: "#/components/schemas/Point"}
+
+    ForestSummary:
+      type: object
+      required: [id, name, crs, rounds, point_count, created_at, updated_at]
+      properties:
+        id: {type: integer}
+        name: {type: string}
+        crs: {$ref: "#/components/schemas/Crs"}
+        rounds: {type: integer}
+        point_count: {type: integer}
+        created_at: {type: string, format: date-time}
+        updated_at: {type: string, format: date-time}
+        links:
+          type: object
+          properties: {self: {type: string}}
+
+    ForestPage:
+      type: object
+      required: [items, next_cursor]
+      properties:
+        items: {type: array, items: {$ref: "#/components/schemas/ForestSummary"}}
+        next_cursor: {type: [string, "null"]}
+
+    ForestPatch:
+      type: object
+      minProperties: 1
+      additionalProperties: false
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        rounds: {type: integer, minimum: 1}
+        uav: {$ref: "#/components/schemas/Uav"}
+
+    PointPatch:
+      type: object
+      minProperties: 1
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        level: {$ref: "#/components/schemas/Level"}
+        x: {type: number}
+        y: {type: number}
+        lon: {type: number}
+        lat: {type: number}
+
+    PlanRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        algorithm: {$ref: "#/components/schemas/Algorithm"}
+        seed: {type: integer, minimum: 0, maximum: 18446744073709551615, default: 1}
+        population: {type: integer, minimum: 2, maximum: 1000}
+        generations: {type: integer, minimum: 1, maximum: 100000}
+        time_limit_s: {type: number, exclusiveMinimum: 0, maximum: 600}
+
+    Progress:
+      type: object
+      required: [generation, generations, best_km, percent]
+      properties:
+        generation: {type: integer, description: Generations finished so far.}
+        generations: {type: integer, description: The planned number (a cap).}
+        best_km: {type: [number, "null"]}
+        percent: {type: number, minimum: 0, maximum: 100}
+
+    PlanDocument:
+      type: object
+      description: The plan document of ../shared/bench/FORMAT.md, plus sortie_km and flight times.
+      required: [total_km, rounds]
+      properties:
+        total_km: {type: number}
+        flight_minutes: {type: number}
+        partial: {type: boolean, description: "Present (true) for the best-so-far plan of a cancelled run."}
+        rounds:
+          type: array
+          items:
+            type: object
+            required: [distance_km, sorties]
+            properties:
+              round: {type: integer}
+              distance_km: {type: number}
+              sorties:
+                type: array
+                items: {type: array, items: {type: string, description: A point name.}}
+              sortie_km: {type: array, items: {type: number}}
+              flight_minutes: {type: number}
+
+    PlanSummary:
+      type: object
+      required: [id, forest_id, status, algorithm, seed, options, progress, created_at]
+      properties:
+        id: {type: integer}
+        forest_id: {type: integer}
+        status: {$ref: "#/components/schemas/PlanStatus"}
+        algorithm: {$ref: "#/components/schemas/Algorithm"}
+        seed: {type: integer}
+        options:
+          type: object
+          properties:
+            population: {type: [integer, "null"]}
+            generations: {type: [integer, "null"]}
+            time_limit_s: {type: [number, "null"]}
+        progress: {$ref: "#/components/schemas/Progress"}
+        created_at: {type: string, format: date-time}
+        started_at: {type: [string, "null"], format: date-time}
+        finished_at: {type: [string, "null"], format: date-time}
+        error: {type: [string, "null"]}
+        partial: {type: boolean}
+        cancel_requested: {type: boolean}
+        attempts: {type: integer, description: Runs started; a run the process died in counts.}
+        links:
+          type: object
+          properties:
+            self: {type: string}
+            forest: {type: string}
+            geojson: {type: string}
+            convergence: {type: string}
+
+    Plan:
+      allOf:
+        - $ref: "#/components/schemas/PlanSummary"
+        - type: object
+          required: [result]
+          properties:
+            result:
+              oneOf:
+                - $ref: "#/components/schemas/PlanDocument"
+                - type: "null"
+
+    PlanPage:
+      type: object
+      required: [items, next_cursor]
+      properties:
+        items: {type: array, items: {$ref: "#/components/schemas/PlanSummary"}}
+        next_cursor: {type: [string, "null"]}
+
+    Convergence:
+      type: object
+      required: [plan_id, status, generations, best_km]
+      properties:
+        plan_id: {type: integer}
+        status: {$ref: "#/components/schemas/PlanStatus"}
+        generations: {type: integer}
+        best_km: {type: array, items: {type: number}}
+
+    FeatureCollection:
+      type: object
+      description: A GeoJSON FeatureCollection (RFC 7946).
+      required: [type, features]
+      properties:
+        type: {type: string, enum: [FeatureCollection]}
+        crs: {type: string, enum: [planar-km], description: "Foreign member: coordinates are [x, y] in km."}
+        name: {type: string}
+        features:
+          type: array
+          items:
+            type: object
+            required: [type, geometry, properties]
+            properties:
+              type: {type: string, enum: [Feature]}
+              geometry:
+                type: object
+                required: [type, coordinates]
+                properties:
+                  type: {type: string, enum: [Point, LineString]}
+                  coordinates: {type: array}
+              properties: {type: object}
+
+    FieldError:
+      type: object
+      required: [pointer, detail]
+      properties:
+        pointer: {type: string, description: "RFC 6901 JSON pointer into the request body (\"\" for the body)."}
+        detail: {type: string}
+
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status]
+      properties:
+        type: {type: string}
+        title: {type: string}
+        status: {type: integer}
+        detail: {type: string}
+        errors: {type: array, items: {$ref: "#/components/schemas/FieldError"}}
