@@ -18,11 +18,11 @@ using Clock = std::chrono::steady_clock;
 constexpr int kOffspringPerSurvival = 40;  // lambda: the population grows by this before a cull
 constexpr int kEliteCount = 4;             // the best few keep their place whatever their diversity
 constexpr int kCloseCount = 5;             // diversity = mean distance to this many nearest
-constexpr int kNeighbourCount = 30;        // granular neighbour lists of the local search
+constexpr int kNeighbourCount = 20;        // granular neighbour lists of the local search
 
 // Iterations without a better best before the population restarts, and before the run
 // ends: both grow with the forest, since a larger forest improves more slowly.
-int stall_after(const Instance& instance) { return 150 + 2 * instance.point_count(); }
+int stall_after(const Instance& instance) { return 100 + 2 * instance.point_count(); }
 int restart_after(const Instance& instance) { return stall_after(instance) / 2; }
 
 // One member of the population: orders after local search, their km, and the
