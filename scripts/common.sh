@@ -7,9 +7,11 @@ LOOKOUT_BUILD=${LOOKOUT_BUILD:-$LOOKOUT_ROOT/build}
 # Packages of the given uses (build, runtime, test) from the one list.
 lookout_packages() {
     local uses=" $* "
-    while read -r use name; do
+    while read -r use name command; do
         case "$use" in ''|'#'*) continue ;; esac
-        [[ "$uses" == *" $use "* ]] && echo "$name"
+        [[ "$uses" == *" $use "* ]] || continue
+        [ -n "$command" ] && command -v "$command" >/dev/null 2>&1 && continue
+        echo "$name"
     done < "$LOOKOUT_ROOT/scripts/debian-packages.txt"
 }
 
