@@ -28,6 +28,7 @@ tags:
   - name: forests
   - name: points
   - name: plans
+  - name: views
 
 paths:
   /v1/health:
@@ -522,6 +523,160 @@ paths:
                   value: {"plan_id": 12, "status": "succeeded", "generations": 4, "best_km": [131.2, 125.9, 121.4, 118.31]}
         "404": {$ref: "#/components/responses/NotFound"}
 
+  # Views (issue 4): the dashboard, pictures, mission files and KML. Registered by
+  # server/view_routes.cpp; listed here so the contract covers every route.
+  /:
+    get:
+      tags: [views]
+      operationId: getDashboard
+      summary: The web dashboard
+      responses:
+        "200":
+          description: The dashboard page.
+          content:
+            text/html:
+              schema: {type: string}
+
+  /static/{name}:
+    parameters:
+      - name: name
+        in: path
+        required: true
+        schema: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
+    get:
+      tags: [views]
+      operationId: getStaticFile
+      summary: A file of the dashboard (script, style sheet, icon)
+      responses:
+        "200":
+          description: The file.
+          content:
+            application/octet-stream:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+  /v1/forests/{id}/map.svg:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+    get:
+      tags: [views]
+      operationId: getForestMapSvg
+      summary: A map of the forest (base and points) as SVG
+      responses:
+        "200":
+          description: The picture.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+  /v1/plans/{pid}/route.svg:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+    get:
+      tags: [views]
+      operationId: getPlanRouteSvg
+      summary: The plan's sorties drawn as SVG
+      responses:
+        "200":
+          description: The picture.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The plan has no route yet.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+
+  /v1/plans/{pid}/convergence.svg:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+    get:
+      tags: [views]
+      operationId: getPlanConvergenceSvg
+      summary: Best total km per generation as an SVG chart
+      responses:
+        "200":
+          description: The picture.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+  /v1/plans/{pid}/route.kml:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+      - $ref: "#/components/parameters/AltitudeM"
+    get:
+      tags: [views]
+      operationId: getPlanKml
+      summary: The plan as KML (Google Earth), a download
+      responses:
+        "200":
+          description: The KML file.
+          content:
+            application/vnd.google-earth.kml+xml:
+              schema: {type: string}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The plan has no route yet.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+
+  /v1/plans/{pid}/sorties/{round}/{sortie}/mission.plan:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+      - $ref: "#/components/parameters/Round"
+      - $ref: "#/components/parameters/Sortie"
+      - $ref: "#/components/parameters/AltitudeM"
+    get:
+      tags: [views]
+      operationId: getSortieQgcPlan
+      summary: One sortie as a QGroundControl .plan file (wgs84 forests)
+      responses:
+        "200":
+          description: The mission file.
+          content:
+            application/vnd.qgroundcontrol.plan+json:
+              schema: {type: object}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The plan has no route yet.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+
+  /v1/plans/{pid}/sorties/{round}/{sortie}/mission.waypoints:
+    parameters:
+      - $ref: "#/components/parameters/PlanId"
+      - $ref: "#/components/parameters/Round"
+      - $ref: "#/components/parameters/Sortie"
+      - $ref: "#/components/parameters/AltitudeM"
+    get:
+      tags: [views]
+      operationId: getSortieWaypoints
+      summary: One sortie as a QGC WPL 110 waypoint file (wgs84 forests)
+      responses:
+        "200":
+          description: The waypoint file.
+          content:
+            text/plain:
+              schema: {type: string}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The plan has no route yet.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+
 components:
   parameters:
     ForestId:
@@ -539,6 +694,22 @@ components:
       in: path
       required: true
       schema: {type: integer, minimum: 1}
+    Round:
+      name: round
+      in: path
+      required: true
+      schema: {type: integer, minimum: 1}
+    Sortie:
+      name: sortie
+      in: path
+      required: true
+      schema: {type: integer, minimum: 1}
+    AltitudeM:
+      name: alt_m
+      in: query
+      required: false
+      description: Flight altitude in metres above the take-off point for the mission files.
+      schema: {type: number}
     Limit:
       name: limit
       in: query

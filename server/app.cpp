@@ -80,7 +80,7 @@ void App::configure_http() {
         spdlog::info("{} {} {} {:.1f}ms", request.method, request.path, response.status, ms);
     });
     register_routes(http, *context_);
-    register_view_routes(http, *context_, ViewOptions{});  // issue 4; cors_origins once Config has them
+    register_view_routes(http, *context_, ViewOptions{config_.cors_origins});  // issue 4
 }
 
 void App::start() {

@@ -16,7 +16,7 @@ struct OptionName {
     const char* env;
 };
 
-constexpr std::array<OptionName, 17> kOptions{{
+constexpr std::array<OptionName, 18> kOptions{{
     {"host", "LOOKOUT_HOST"},
     {"port", "LOOKOUT_PORT"},
     {"db", "LOOKOUT_DB"},
@@ -34,6 +34,7 @@ constexpr std::array<OptionName, 17> kOptions{{
     {"max-generations", "LOOKOUT_MAX_GENERATIONS"},
     {"max-time-limit", "LOOKOUT_MAX_TIME_LIMIT"},
     {"log-level", "LOOKOUT_LOG_LEVEL"},
+    {"cors-origins", "LOOKOUT_CORS_ORIGINS"},
 }};
 
 // The environment's values first, then the command line's, so the latter win.
@@ -66,7 +67,7 @@ const char* serve_usage() {
            "                     [--max-points 5000] [--read-timeout 10] [--write-timeout 10]\n"
            "                     [--progress-interval-ms 1000] [--lease-ms 30000] [--max-attempts 3]\n"
            "                     [--drain-seconds 10] [--max-generations 100000] [--max-time-limit 600]\n"
-           "                     [--log-level info]\n"
+           "                     [--log-level info] [--cors-origins https://a.example,https://b.example]\n"
            "Each option can also come from the environment: --port from LOOKOUT_PORT, --db from\n"
            "LOOKOUT_DB, --max-queue from LOOKOUT_MAX_QUEUE and so on; the command line wins.\n";
 }
@@ -105,6 +106,17 @@ Config parse_config(const std::vector<std::string>& args, const EnvLookup& env) 
         if (!kLevels.count(*level)) throw UsageError("--log-level must be one of trace, debug, info, warn, error, off");
         config.log_level = *level;
     }
+    if (auto origins = cli.text("cors-origins")) {
+        std::string origin;
+        for (char c : *origins + ",") {
+            if (c == ',' || c == ' ') {
+                if (!origin.empty()) config.cors_origins.push_back(origin);
+                origin.clear();
+            } else {
+                origin += c;
+            }
+        }
+    }
     return config;
 }
 
@@ -116,7 +128,7 @@ std::string describe(const Config& config) {
          << " max_points=" << config.input.max_points << " read_timeout_s=" << config.read_timeout_s
          << " write_timeout_s=" << config.write_timeout_s << " progress_interval_ms=" << config.progress_interval_ms
          << " lease_ms=" << config.lease_ms << " max_attempts=" << config.max_attempts
-         << " drain_seconds=" << config.drain_seconds;
+         << " drain_seconds=" << config.drain_seconds << " cors_origins=" << config.cors_origins.size();
     return line.str();
 }
 

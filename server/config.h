@@ -29,6 +29,7 @@ struct Config {
     int max_attempts = 3;             // a job the process died on this many times fails
     int drain_seconds = 10;           // on SIGTERM, running jobs get this long to finish
     std::string log_level = "info";
+    std::vector<std::string> cors_origins;  // web origins allowed to call the API ("*": any)
     api::InputLimits input;
     api::PlanLimits plan;
 };

@@ -8,6 +8,7 @@
 
 #include "server/build_info.h"
 #include "server/routes.h"
+#include "server/view_routes.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_server.h"
 
@@ -74,17 +75,24 @@ Contract read_contract(std::string_view yaml) {
     return contract;
 }
 
+// The API routes and the view routes (issue 4): everything App registers.
+std::vector<server::RouteInfo> all_routes() {
+    auto routes = server::route_table();
+    for (auto& route : server::view_route_table()) routes.push_back(std::move(route));
+    return routes;
+}
+
 TEST(OpenApi, EveryRegisteredRouteIsDescribed) {
     const Contract contract = read_contract(server::openapi_yaml());
     ASSERT_FALSE(contract.methods.empty());
-    for (const auto& route : server::route_table()) {
+    for (const auto& route : all_routes()) {
         SCOPED_TRACE(route.method + " " + route.path);
         ASSERT_TRUE(contract.methods.count(route.path)) << "path missing from openapi.yaml";
         EXPECT_TRUE(contract.methods.at(route.path).count(route.method)) << "method missing from openapi.yaml";
     }
     // And nothing is described that the server does not register.
     std::set<std::pair<std::string, std::string>> registered;
-    for (const auto& route : server::route_table()) registered.insert({route.path, route.method});
+    for (const auto& route : all_routes()) registered.insert({route.path, route.method});
     for (const auto& [path, methods] : contract.methods)
         for (const auto& method : methods)
             EXPECT_TRUE(registered.count({path, method})) << method << " " << path << " is described but not served";
