@@ -20,10 +20,17 @@ constexpr int kEliteCount = 4;             // the best few keep their place what
 constexpr int kCloseCount = 5;             // diversity = mean distance to this many nearest
 constexpr int kNeighbourCount = 20;        // granular neighbour lists of the local search
 
-// Iterations without a better best before the population restarts, and before the run
-// ends: both grow with the forest, since a larger forest improves more slowly.
+// Generations without a better best before an untimed run ends; more for a larger
+// forest, which improves more slowly.
 int stall_after(const Instance& instance) { return 100 + 2 * instance.point_count(); }
-int restart_after(const Instance& instance) { return stall_after(instance) / 2; }
+
+// Generations without a better best before the population restarts. An untimed run
+// restarts once, halfway to its end. A timed run restarts instead of ending, and lets a
+// population converge longer first: restarting as often made scale200-s02 end up to
+// 0.5% worse (seeds 1-4, 15 s), since a 200-point population needs ~1000 generations.
+int restart_after(const Instance& instance, bool timed) {
+    return timed ? 2 * stall_after(instance) : stall_after(instance) / 2;
+}
 
 // One member of the population: orders after local search, their km, and the
 // successor/predecessor of every node in every round for the broken-pairs distance.
@@ -68,7 +75,7 @@ class Memetic {
             report(generation);
             // With a time limit the caller has given the time: a stall only restarts.
             if (!deadline_ && since_best >= stall_after(instance_)) break;
-            if (since_restart >= restart_after(instance_)) {
+            if (since_restart >= restart_after(instance_, deadline_.has_value())) {
                 restart();
                 since_restart = 0;
             }
