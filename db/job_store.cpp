@@ -25,7 +25,7 @@ constexpr std::string_view kJobColumns =
     "percent, created_at, started_at, finished_at, error, partial, cancel_requested, attempts";
 constexpr int kHeavyColumn = 18;  // forest_json, result_json follow when selected
 
-Job read_job(const Statement& row, bool with_text) {
+Job read_job(const Statement& row, bool with_text, bool with_snapshot = true) {
     Job job;
     job.id = JobId{row.column_int64(0)};
     job.forest_id = ForestId{row.column_int64(1)};
@@ -47,14 +47,15 @@ Job read_job(const Statement& row, bool with_text) {
     job.cancel_requested = row.column_int(16) != 0;
     job.attempts = row.column_int(17);
     if (with_text) {
-        job.forest_json = row.column_text(kHeavyColumn);
+        if (with_snapshot) job.forest_json = row.column_text(kHeavyColumn);
         job.result_json = row.column_optional_text(kHeavyColumn + 1);
     }
     return job;
 }
 
-std::string select_one() {
-    return "SELECT " + std::string(kJobColumns) + ", forest_json, result_json FROM plans WHERE id = ?";
+std::string select_one(bool with_snapshot) {
+    return "SELECT " + std::string(kJobColumns) + (with_snapshot ? ", forest_json" : ", NULL") +
+           ", result_json FROM plans WHERE id = ?";
 }
 
 [[noreturn]] void throw_not_found(JobId id) { throw NotFound("plan " + std::to_string(raw(id))); }
@@ -109,11 +110,11 @@ CreatedJob JobStore::create(const NewJob& job) {
     return {id, true};
 }
 
-Job JobStore::get(JobId id) {
-    Statement query(connection_, select_one());
+Job JobStore::get(JobId id, bool with_snapshot) {
+    Statement query(connection_, select_one(with_snapshot));
     query.bind(1, raw(id));
     if (!query.step()) throw_not_found(id);
-    return read_job(query, true);
+    return read_job(query, true, with_snapshot);
 }
 
 std::optional<JobId> JobStore::find_by_idempotency_key(ForestId forest, std::string_view key) {

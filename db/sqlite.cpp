@@ -23,11 +23,25 @@ void check(sqlite3* db, int code, std::string_view what) {
     if (code != SQLITE_OK) throw_error(db, code, what);
 }
 
+// Enough for every statement of the stores; SQL built from data never reaches it.
+constexpr std::size_t kMaxCachedStatements = 64;
+
+// Once per process, before the first connection: SQLite's memory statistics take a
+// global mutex on every allocation, which handler threads would contend on.
+void configure_sqlite_once() {
+    static const bool configured = [] {
+        sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);
+        return true;
+    }();
+    (void)configured;
+}
+
 }  // namespace
 
 bool Error::is_busy() const noexcept { return code_ == SQLITE_BUSY || code_ == SQLITE_LOCKED; }
 
 Connection::Connection(const std::string& path, const ConnectionOptions& options) {
+    configure_sqlite_once();
     const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
     const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
     if (rc != SQLITE_OK) {
@@ -51,8 +65,32 @@ Connection::Connection(const std::string& path, const ConnectionOptions& options
 }
 
 Connection::~Connection() {
+    for (auto& [sql, stmt] : cache_) sqlite3_finalize(stmt);
     // Statements are RAII too and gone by now; close_v2 would defer if one leaked.
     sqlite3_close_v2(db_);
+}
+
+sqlite3_stmt* Connection::take_cached(std::string_view sql) {
+    const auto it = cache_.find(sql);
+    if (it == cache_.end()) return nullptr;
+    sqlite3_stmt* stmt = it->second;
+    cache_.erase(it);
+    return stmt;
+}
+
+void Connection::give_back(std::string_view sql, sqlite3_stmt* stmt) noexcept {
+    sqlite3_reset(stmt);
+    sqlite3_clear_bindings(stmt);
+    // A second Statement of the same SQL alive at once, or a full cache: finalize.
+    if (cache_.size() >= kMaxCachedStatements || cache_.count(sql)) {
+        sqlite3_finalize(stmt);
+        return;
+    }
+    try {
+        cache_.emplace(std::string(sql), stmt);
+    } catch (...) {
+        sqlite3_finalize(stmt);
+    }
 }
 
 void Connection::exec(const char* sql) {
@@ -71,14 +109,19 @@ int Connection::changes() const { return sqlite3_changes(db_); }
 
 bool Connection::autocommit() const { return sqlite3_get_autocommit(db_) != 0; }
 
-Statement::Statement(Connection& connection, std::string_view sql) : connection_(connection) {
+Statement::Statement(Connection& connection, std::string_view sql) : connection_(connection), sql_(sql) {
+    stmt_ = connection_.take_cached(sql_);
+    if (stmt_) return;
     if (sql.size() > static_cast<std::size_t>(INT_MAX)) throw Error("statement too long", SQLITE_TOOBIG, SQLITE_TOOBIG);
     check(connection_.handle(),
-          sqlite3_prepare_v2(connection_.handle(), sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr),
+          sqlite3_prepare_v3(connection_.handle(), sql.data(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT,
+                             &stmt_, nullptr),
           "prepare");
 }
 
-Statement::~Statement() { sqlite3_finalize(stmt_); }
+Statement::~Statement() {
+    if (stmt_) connection_.give_back(sql_, stmt_);
+}
 
 Statement& Statement::bind(int index, std::int64_t value) {
     check(connection_.handle(), sqlite3_bind_int64(stmt_, index, value), "bind");

@@ -3,6 +3,7 @@
 // and the typed errors of the db layer. sqlite3.h stays out of this header.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -75,10 +76,18 @@ class Connection {
     sqlite3* handle() const noexcept { return db_; }
 
   private:
+    friend class Statement;
+    // Prepared statements kept for reuse, by SQL text: prepare costs more than most of
+    // our queries. A Statement takes its entry while alive and gives it back reset.
+    sqlite3_stmt* take_cached(std::string_view sql);
+    void give_back(std::string_view sql, sqlite3_stmt* stmt) noexcept;
+
     sqlite3* db_ = nullptr;
+    std::map<std::string, sqlite3_stmt*, std::less<>> cache_;
 };
 
 // A prepared statement. Parameters are 1-based, columns 0-based, as in SQLite.
+// Statements of the same SQL text on one Connection are prepared once and reused.
 class Statement {
   public:
     Statement(Connection& connection, std::string_view sql);
@@ -117,6 +126,7 @@ class Statement {
 
   private:
     Connection& connection_;
+    std::string sql_;
     sqlite3_stmt* stmt_ = nullptr;
 };
 

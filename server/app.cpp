@@ -53,6 +53,9 @@ void App::configure_http() {
     http.set_write_timeout(config_.write_timeout_s, 0);
     http.set_keep_alive_timeout(config_.keep_alive_timeout_s);
     http.set_keep_alive_max_count(1000);
+    // httplib writes headers and body separately; with Nagle on, the body waits for the
+    // client's delayed ACK (about 40 ms per request on Linux loopback).
+    http.set_tcp_nodelay(true);
     http.set_payload_max_length(config_.max_body_bytes);
 
     // Refuse bodies we will not read before httplib reads them: chunked bodies slip past

@@ -158,7 +158,7 @@ void list_plans(RouteContext& context, const httplib::Request& request, httplib:
 }
 
 void get_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
-    send_job(response, 200, db::JobStore(context.connections.get()).get(plan_id(request)));
+    send_job(response, 200, db::JobStore(context.connections.get()).get(plan_id(request), false));
 }
 
 void cancel_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
