@@ -14,6 +14,10 @@ namespace {
 // A move must gain more than this to count: it keeps float noise from cycling.
 constexpr double kGainEpsKm = 1e-9;
 
+// With limits, a move is re-cut when its plain delta is below this share of the mean
+// leg: a slightly longer tour can cut into cheaper sorties.
+constexpr double kScreenShare = 0.15;
+
 std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
 }  // namespace
@@ -255,6 +259,15 @@ class LocalSearch::Descent {
         for (int node : points) push(node);
         for (int r = 0; r < tours_.rounds(); ++r) cost_.push_back(round_cost(r));
         slots_.resize(idx(tours_.rounds()) * idx(instance.node_count()));
+        if (limits_) {
+            double legs_km = 0;
+            int legs = 0;
+            for (int r = 0; r < tours_.rounds(); ++r) {
+                legs_km += tours_.tour_km(r);
+                legs += tours_.size(r);
+            }
+            screen_km_ = kScreenShare * legs_km / std::max(1, legs);
+        }
         version_.assign(idx(tours_.rounds()), 0);
     }
 
