@@ -20,13 +20,14 @@ constexpr double kMaxStageSteps = 1.5e9;
 
 double power3(int exponent) {
     double value = 1;
-    for (int i = 0; i < exponent; ++i) value *= 3;
+    for (int i = 0; i < exponent; ++i)
+        value *= 3;
     return value;
 }
 
 // Rounds that can hold low points: more rounds than low points are necessarily empty
 // of low points (they fly the high points only).
-int distribution_stages(const Instance& instance) {
+int distribution_stages(const Instance &instance) {
     const int low = static_cast<int>(instance.low().size());
     return std::max(1, std::min(instance.rounds(), low));
 }
@@ -35,9 +36,8 @@ int distribution_stages(const Instance& instance) {
 // visits is high_mask | (a subset of the low bits).
 class SubsetSolver {
   public:
-    explicit SubsetSolver(const Instance& instance)
-        : instance_(instance), n_(instance.point_count()),
-          low_(static_cast<int>(instance.low().size())) {
+    explicit SubsetSolver(const Instance &instance)
+        : instance_(instance), n_(instance.point_count()), low_(static_cast<int>(instance.low().size())) {
         node_of_bit_.assign(instance.low().begin(), instance.low().end());
         node_of_bit_.insert(node_of_bit_.end(), instance.high().begin(), instance.high().end());
         high_mask_ = ((Mask{1} << n_) - 1) & ~((Mask{1} << low_) - 1);
@@ -49,7 +49,8 @@ class SubsetSolver {
                 const int from = i < 0 ? 0 : node_of_bit_[static_cast<std::size_t>(i)];
                 const int to = j < 0 ? 0 : node_of_bit_[static_cast<std::size_t>(j)];
                 const double km = instance.km(from, to);
-                leg_km_[static_cast<std::size_t>((i + 1) * (n_ + 1) + j + 1)] = instance.leg_ok(km) ? km : kInf;
+                leg_km_[static_cast<std::size_t>((i + 1) * (n_ + 1) + j + 1)] =
+                    instance.leg_ok(km) ? km : kInf;
             }
     }
 
@@ -58,7 +59,8 @@ class SubsetSolver {
         round_costs();
         const std::vector<Mask> low_sets = distribute_low();
         Plan plan;
-        for (Mask low_set : low_sets) plan.rounds.push_back(build_round(high_mask_ | low_set));
+        for (Mask low_set : low_sets)
+            plan.rounds.push_back(build_round(high_mask_ | low_set));
         evaluate(instance_, plan);
         return plan;
     }
@@ -68,7 +70,7 @@ class SubsetSolver {
     double leg_km(int from_bit, int to_bit) const {
         return leg_km_[static_cast<std::size_t>((from_bit + 1) * (n_ + 1) + to_bit + 1)];
     }
-    double& path(Mask mask, int last) {
+    double &path(Mask mask, int last) {
         return path_km_[static_cast<std::size_t>(mask) * static_cast<std::size_t>(n_) +
                         static_cast<std::size_t>(last)];
     }
@@ -78,18 +80,19 @@ class SubsetSolver {
     void held_karp() {
         const Mask full = Mask{1} << n_;
         path_km_.assign(static_cast<std::size_t>(full) * static_cast<std::size_t>(n_), kInf);
-        for (int j = 0; j < n_; ++j) path(Mask{1} << j, j) = leg_km(-1, j);
+        for (int j = 0; j < n_; ++j)
+            path(Mask{1} << j, j) = leg_km(-1, j);
         // Pulling from the row of mask \ {j} reads and writes two contiguous rows.
         for (Mask mask = 1; mask < full; ++mask) {
-            if ((mask & (mask - 1)) == 0) continue;  // single points are set above
+            if ((mask & (mask - 1)) == 0) continue; // single points are set above
             for (Mask ends = mask; ends != 0; ends &= ends - 1) {
                 const int j = std::countr_zero(ends);
-                const Mask previous = mask ^ Mask{1} << j;
-                const double* row = &path(previous, 0);
+                const Mask previous = mask ^ Mask { 1 } << j;
+                const double *row = &path(previous, 0);
                 double best = kInf;
                 for (Mask before = previous; before != 0; before &= before - 1) {
                     const int i = std::countr_zero(before);
-                    if (row[i] > max_sortie_km_) continue;  // a longer path only grows
+                    if (row[i] > max_sortie_km_) continue; // a longer path only grows
                     best = std::min(best, row[i] + leg_km(i, j));
                 }
                 path(mask, j) = best;
@@ -139,20 +142,23 @@ class SubsetSolver {
         const int stages = distribution_stages(instance_);
         best_.assign(static_cast<std::size_t>(stages), {});
         best_[0].resize(static_cast<std::size_t>(all) + 1);
-        for (Mask u = 0; u <= all; ++u) best_[0][u] = low_round_km(u);
+        for (Mask u = 0; u <= all; ++u)
+            best_[0][u] = low_round_km(u);
         for (int k = 2; k <= stages; ++k) {
-            auto& table = best_[static_cast<std::size_t>(k - 1)];
-            const auto& previous = best_[static_cast<std::size_t>(k - 2)];
+            auto &table = best_[static_cast<std::size_t>(k - 1)];
+            const auto &previous = best_[static_cast<std::size_t>(k - 2)];
             table.assign(static_cast<std::size_t>(all) + 1, kInf);
             table[0] = previous[0] + low_round_km(0);
             // The last stage needs only the whole set.
             const Mask from = k == stages ? all : 1;
-            for (Mask u = from; u <= all; ++u) table[u] = best_split(u, previous).first;
+            for (Mask u = from; u <= all; ++u)
+                table[u] = best_split(u, previous).first;
         }
         std::vector<Mask> rounds;
         Mask left = all;
         for (int k = stages; k >= 2; --k) {
-            const Mask taken = left == 0 ? 0 : best_split(left, best_[static_cast<std::size_t>(k - 2)]).second;
+            const Mask taken =
+                left == 0 ? 0 : best_split(left, best_[static_cast<std::size_t>(k - 2)]).second;
             rounds.push_back(taken);
             left ^= taken;
         }
@@ -163,7 +169,7 @@ class SubsetSolver {
 
     // Cheapest (km, set of the first round) for u: the first round takes u's lowest
     // point and any subset of the others, the remaining rounds cost previous[u \ set].
-    std::pair<double, Mask> best_split(Mask u, const std::vector<double>& previous) const {
+    std::pair<double, Mask> best_split(Mask u, const std::vector<double> &previous) const {
         const Mask first = u & (~u + 1);
         const Mask rest = u ^ first;
         std::pair<double, Mask> best{kInf, 0};
@@ -211,7 +217,7 @@ class SubsetSolver {
         while (last >= 0) {
             stops.push_back(node_of_bit_[static_cast<std::size_t>(last)]);
             const double km = path(mask, last);
-            const Mask previous = mask ^ Mask{1} << last;
+            const Mask previous = mask ^ Mask { 1 } << last;
             int before = -1;
             for (int i = 0; i < n_ && previous != 0 && before < 0; ++i)
                 if (previous >> i & 1 && path(previous, i) <= max_sortie_km_ &&
@@ -223,7 +229,7 @@ class SubsetSolver {
         return {stops.rbegin(), stops.rend()};
     }
 
-    const Instance& instance_;
+    const Instance &instance_;
     int n_ = 0;
     int low_ = 0;
     std::vector<int> node_of_bit_;
@@ -234,17 +240,17 @@ class SubsetSolver {
     std::vector<std::vector<double>> best_;
 };
 
-}  // namespace
+} // namespace
 
-void require_exact_size(const Instance& instance) {
+void require_exact_size(const Instance &instance) {
     const int points = instance.point_count();
     const bool split = instance.has_limits();
     const int limit = split ? kExactMaxPointsWithSorties : kExactMaxPoints;
     if (points > limit)
-        throw InfeasibleInstance(
-            "the forest has " + std::to_string(points) + " points; the exact solver takes at most " +
-            std::to_string(limit) + (split ? " when the UAV limits can split a round into sorties" : "") +
-            " (use the memetic algorithm)");
+        throw InfeasibleInstance("the forest has " + std::to_string(points) +
+                                 " points; the exact solver takes at most " + std::to_string(limit) +
+                                 (split ? " when the UAV limits can split a round into sorties" : "") +
+                                 " (use the memetic algorithm)");
     const int stages = distribution_stages(instance);
     const int low = static_cast<int>(instance.low().size());
     if (stages > 2 && (stages - 2) * power3(low - 1) > kMaxStageSteps)
@@ -254,7 +260,7 @@ void require_exact_size(const Instance& instance) {
                                  " (use the memetic algorithm)");
 }
 
-SolveResult run_exact(const Instance& instance, const SolveOptions& options) {
+SolveResult run_exact(const Instance &instance, const SolveOptions &options) {
     require_exact_size(instance);
     SolveResult result;
     result.plan = SubsetSolver(instance).solve();
@@ -266,4 +272,4 @@ SolveResult run_exact(const Instance& instance, const SolveOptions& options) {
     return result;
 }
 
-}  // namespace lookout::solver
+} // namespace lookout::solver

@@ -20,11 +20,11 @@ constexpr double kScreenShare = 0.15;
 
 std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
-}  // namespace
+} // namespace
 
 // ---------------------------------------------------------------- Neighbours
 
-Neighbours::Neighbours(const Instance& instance, int k) {
+Neighbours::Neighbours(const Instance &instance, int k) {
     const int n = instance.node_count();
     k_ = std::max(0, std::min(k, n - 1));
     lists_.resize(idx(n) * idx(k_));
@@ -39,17 +39,16 @@ Neighbours::Neighbours(const Instance& instance, int k) {
             return da < db || (da == db && a < b);
         };
         std::partial_sort(others.begin(), others.begin() + k_, others.end(), closer);
-        std::copy(others.begin(), others.begin() + k_, lists_.begin() + static_cast<std::ptrdiff_t>(idx(u) * idx(k_)));
+        std::copy(others.begin(), others.begin() + k_,
+                  lists_.begin() + static_cast<std::ptrdiff_t>(idx(u) * idx(k_)));
     }
 }
 
-std::span<const int> Neighbours::of(int node) const {
-    return {lists_.data() + idx(node) * idx(k_), idx(k_)};
-}
+std::span<const int> Neighbours::of(int node) const { return {lists_.data() + idx(node) * idx(k_), idx(k_)}; }
 
 // ---------------------------------------------------------------- Tours
 
-Tours::Tours(const Instance& instance, const RoundOrders& orders) : instance_(&instance) {
+Tours::Tours(const Instance &instance, const RoundOrders &orders) : instance_(&instance) {
     tour_.resize(orders.size());
     pos_.assign(orders.size(), std::vector<int>(idx(instance.node_count()), -1));
     for (std::size_t r = 0; r < orders.size(); ++r) {
@@ -67,22 +66,25 @@ int Tours::round_of_low(int node) const {
 }
 
 double Tours::tour_km(int round) const {
-    const auto& tour = tour_[idx(round)];
+    const auto &tour = tour_[idx(round)];
     double km = 0;
-    for (std::size_t i = 0; i < tour.size(); ++i) km += instance_->km(tour[i], tour[(i + 1) % tour.size()]);
+    for (std::size_t i = 0; i < tour.size(); ++i)
+        km += instance_->km(tour[i], tour[(i + 1) % tour.size()]);
     return km;
 }
 
 RoundOrders Tours::orders() const {
     RoundOrders orders;
-    for (int r = 0; r < rounds(); ++r) orders.emplace_back(order(r).begin(), order(r).end());
+    for (int r = 0; r < rounds(); ++r)
+        orders.emplace_back(order(r).begin(), order(r).end());
     return orders;
 }
 
 void Tours::reindex(int round, int from, int to) {
-    auto& tour = tour_[idx(round)];
-    auto& pos = pos_[idx(round)];
-    for (int p = from; p <= to; ++p) pos[idx(tour[idx(p)])] = p;
+    auto &tour = tour_[idx(round)];
+    auto &pos = pos_[idx(round)];
+    for (int p = from; p <= to; ++p)
+        pos[idx(tour[idx(p)])] = p;
 }
 
 void Tours::reverse_path(int round, int first, int last) {
@@ -95,13 +97,13 @@ void Tours::reverse_path(int round, int first, int last) {
         first = from;
         last = to;
     }
-    auto& tour = tour_[idx(round)];
+    auto &tour = tour_[idx(round)];
     std::reverse(tour.begin() + first, tour.begin() + last + 1);
     reindex(round, first, last);
 }
 
 void Tours::move_segment(int round, int first, int length, int after, bool reversed) {
-    auto& tour = tour_[idx(round)];
+    auto &tour = tour_[idx(round)];
     const auto begin = tour.begin();
     int lo, hi, seg;
     if (after >= first + length) {
@@ -122,7 +124,7 @@ void Tours::move_segment(int round, int first, int length, int after, bool rever
 
 void Tours::erase(int round, int node) {
     const int p = position(round, node);
-    auto& tour = tour_[idx(round)];
+    auto &tour = tour_[idx(round)];
     tour.erase(tour.begin() + p);
     pos_[idx(round)][idx(node)] = -1;
     reindex(round, p, size(round) - 1);
@@ -130,106 +132,110 @@ void Tours::erase(int round, int node) {
 
 void Tours::insert_after(int round, int after_node, int node) {
     const int p = position(round, after_node) + 1;
-    auto& tour = tour_[idx(round)];
+    auto &tour = tour_[idx(round)];
     tour.insert(tour.begin() + p, node);
     reindex(round, p, size(round) - 1);
 }
 
 std::vector<int> Tours::erase_segment(int round, int first, int length) {
-    auto& tour = tour_[idx(round)];
+    auto &tour = tour_[idx(round)];
     const auto begin = tour.begin() + first;
     std::vector<int> nodes(begin, begin + length);
     tour.erase(begin, begin + length);
-    for (int node : nodes) pos_[idx(round)][idx(node)] = -1;
+    for (int node : nodes)
+        pos_[idx(round)][idx(node)] = -1;
     reindex(round, first, size(round) - 1);
     return nodes;
 }
 
 void Tours::insert_after(int round, int after_node, std::span<const int> nodes) {
     const int p = position(round, after_node) + 1;
-    auto& tour = tour_[idx(round)];
+    auto &tour = tour_[idx(round)];
     tour.insert(tour.begin() + p, nodes.begin(), nodes.end());
     reindex(round, p, size(round) - 1);
 }
 
 void Tours::restore(int round, std::vector<int> tour) {
-    for (int node : tour_[idx(round)]) pos_[idx(round)][idx(node)] = -1;
+    for (int node : tour_[idx(round)])
+        pos_[idx(round)][idx(node)] = -1;
     tour_[idx(round)] = std::move(tour);
     reindex(round, 0, size(round) - 1);
 }
 
 // ---------------------------------------------------------------- moves
 
-double evaluate(const Tours& tours, const TwoOpt& move) {
-    const Instance& in = tours.instance();
+double evaluate(const Tours &tours, const TwoOpt &move) {
+    const Instance &in = tours.instance();
     const int ta = tours.at(move.round, move.a), ta1 = tours.at(move.round, move.a + 1);
     const int tb = tours.at(move.round, move.b), tb1 = tours.at(move.round, move.b + 1);
     return in.km(ta, tb) + in.km(ta1, tb1) - in.km(ta, ta1) - in.km(tb, tb1);
 }
 
-void apply(Tours& tours, const TwoOpt& move) { tours.reverse_path(move.round, move.a + 1, move.b); }
+void apply(Tours &tours, const TwoOpt &move) { tours.reverse_path(move.round, move.a + 1, move.b); }
 
-double evaluate(const Tours& tours, const OrOpt& move) {
-    const Instance& in = tours.instance();
+double evaluate(const Tours &tours, const OrOpt &move) {
+    const Instance &in = tours.instance();
     const int r = move.round;
     const int first = tours.at(r, move.first), last = tours.at(r, move.first + move.length - 1);
     const int before = tours.at(r, move.first - 1), behind = tours.at(r, move.first + move.length);
     const int x = tours.at(r, move.after), y = tours.at(r, move.after + 1);
     const double removed = in.km(before, behind) - in.km(before, first) - in.km(last, behind);
-    const double inserted = move.reversed ? in.km(x, last) + in.km(first, y) : in.km(x, first) + in.km(last, y);
+    const double inserted =
+        move.reversed ? in.km(x, last) + in.km(first, y) : in.km(x, first) + in.km(last, y);
     return removed + inserted - in.km(x, y);
 }
 
-void apply(Tours& tours, const OrOpt& move) {
+void apply(Tours &tours, const OrOpt &move) {
     tours.move_segment(move.round, move.first, move.length, move.after, move.reversed);
 }
 
 namespace {
 
 // Distance saved by taking `node` out of `round`.
-double removal_km(const Tours& tours, int round, int node) {
-    const Instance& in = tours.instance();
+double removal_km(const Tours &tours, int round, int node) {
+    const Instance &in = tours.instance();
     const int p = tours.prev(round, node), s = tours.next(round, node);
     return in.km(p, s) - in.km(p, node) - in.km(node, s);
 }
 
 // Cost of putting `node` after `after` in `round`, as if `gone` had left the round.
-double insertion_km(const Tours& tours, int round, int after, int node, int gone) {
-    const Instance& in = tours.instance();
+double insertion_km(const Tours &tours, int round, int after, int node, int gone) {
+    const Instance &in = tours.instance();
     int y = tours.next(round, after);
     if (y == gone) y = tours.next(round, gone);
     return in.km(after, node) + in.km(node, y) - in.km(after, y);
 }
 
-}  // namespace
+} // namespace
 
-double evaluate(const Tours& tours, const RelocateLow& move) {
-    const Instance& in = tours.instance();
+double evaluate(const Tours &tours, const RelocateLow &move) {
+    const Instance &in = tours.instance();
     const int from = tours.round_of_low(move.node);
     const int p = tours.position(from, move.node);
     const int first = move.node, last = tours.at(from, p + move.length - 1);
     const int before = tours.at(from, p - 1), behind = tours.at(from, p + move.length);
     const int x = move.after, y = tours.next(move.to_round, x);
     const double removed = in.km(before, behind) - in.km(before, first) - in.km(last, behind);
-    const double inserted = move.reversed ? in.km(x, last) + in.km(first, y) : in.km(x, first) + in.km(last, y);
+    const double inserted =
+        move.reversed ? in.km(x, last) + in.km(first, y) : in.km(x, first) + in.km(last, y);
     return removed + inserted - in.km(x, y);
 }
 
-void apply(Tours& tours, const RelocateLow& move) {
+void apply(Tours &tours, const RelocateLow &move) {
     const int from = tours.round_of_low(move.node);
     std::vector<int> nodes = tours.erase_segment(from, tours.position(from, move.node), move.length);
     if (move.reversed) std::reverse(nodes.begin(), nodes.end());
     tours.insert_after(move.to_round, move.after, nodes);
 }
 
-double evaluate(const Tours& tours, const SwapLow& move) {
+double evaluate(const Tours &tours, const SwapLow &move) {
     const int a = tours.round_of_low(move.u), b = tours.round_of_low(move.w);
     return removal_km(tours, a, move.u) + removal_km(tours, b, move.w) +
            insertion_km(tours, b, move.u_after, move.u, move.w) +
            insertion_km(tours, a, move.w_after, move.w, move.u);
 }
 
-void apply(Tours& tours, const SwapLow& move) {
+void apply(Tours &tours, const SwapLow &move) {
     const int a = tours.round_of_low(move.u), b = tours.round_of_low(move.w);
     tours.erase(a, move.u);
     tours.erase(b, move.w);
@@ -250,14 +256,20 @@ class LocalSearch::Descent {
     };
 
   public:
-    Descent(const Instance& instance, const Neighbours& neighbours, const RoundOrders& orders, bool limits, Rng& rng)
+    Descent(const Instance &instance,
+            const Neighbours &neighbours,
+            const RoundOrders &orders,
+            bool limits,
+            Rng &rng)
         : in_(instance), nb_(neighbours), tours_(instance, orders), limits_(limits) {
         queued_.assign(idx(instance.node_count()), false);
         std::vector<int> points(idx(instance.point_count()));
         std::iota(points.begin(), points.end(), 1);
         rng.shuffle(points);
-        for (int node : points) push(node);
-        for (int r = 0; r < tours_.rounds(); ++r) cost_.push_back(round_cost(r));
+        for (int node : points)
+            push(node);
+        for (int r = 0; r < tours_.rounds(); ++r)
+            cost_.push_back(round_cost(r));
         slots_.resize(idx(tours_.rounds()) * idx(instance.node_count()));
         if (limits_) {
             double legs_km = 0;
@@ -276,14 +288,15 @@ class LocalSearch::Descent {
             const int u = queue_[head_++];
             queued_[idx(u)] = false;
             if (improve(u)) push(u);
-            if (head_ > 4096 && head_ * 2 > queue_.size()) {  // keep the queue small
+            if (head_ > 4096 && head_ * 2 > queue_.size()) { // keep the queue small
                 queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head_));
                 head_ = 0;
             }
         }
         // Recomputed rather than summed from deltas, so equal plans compare equal.
         double km = 0;
-        for (int r = 0; r < tours_.rounds(); ++r) km += round_cost(r);
+        for (int r = 0; r < tours_.rounds(); ++r)
+            km += round_cost(r);
         return km;
     }
 
@@ -296,23 +309,26 @@ class LocalSearch::Descent {
         queue_.push_back(node);
     }
 
-    double round_cost(int r) const {
-        return limits_ ? split_km(in_, tours_.order(r)) : tours_.tour_km(r);
-    }
+    double round_cost(int r) const { return limits_ ? split_km(in_, tours_.order(r)) : tours_.tour_km(r); }
 
     // Takes the move if it gains. Without limits the plain delta decides. With limits
     // the move is applied, the touched rounds re-cut, and undone unless they got
     // shorter: the plain delta only screens (a plain loss can be a split gain).
     template <typename Move>
-    bool take(const Move& move, double delta, std::initializer_list<int> rounds, std::initializer_list<int> touched) {
+    bool take(const Move &move,
+              double delta,
+              std::initializer_list<int> rounds,
+              std::initializer_list<int> touched) {
         if (!limits_) {
             if (delta >= -kGainEpsKm) return false;
-            for (int node : touched) push(node);
+            for (int node : touched)
+                push(node);
             apply(tours_, move);
-            for (int r : rounds) ++version_[idx(r)];
+            for (int r : rounds)
+                ++version_[idx(r)];
             for (int r : rounds) {
                 cost_[idx(r)] += delta;
-                delta = 0;  // a two-round move books its whole delta once
+                delta = 0; // a two-round move books its whole delta once
             }
             return true;
         }
@@ -325,17 +341,20 @@ class LocalSearch::Descent {
         }
         apply(tours_, move);
         double after = 0;
-        for (int r : rounds) after += round_cost(r);
+        for (int r : rounds)
+            after += round_cost(r);
         if (after < before - kGainEpsKm) {
             for (int r : rounds) {
                 cost_[idx(r)] = round_cost(r);
                 ++version_[idx(r)];
             }
-            for (int node : touched) push(node);
+            for (int node : touched)
+                push(node);
             return true;
         }
         std::size_t i = 0;
-        for (int r : rounds) tours_.restore(r, std::move(saved_[i++]));
+        for (int r : rounds)
+            tours_.restore(r, std::move(saved_[i++]));
         return false;
     }
 
@@ -358,7 +377,8 @@ class LocalSearch::Descent {
                 const int last = first + length - 1;
                 if (first < 1 || last > n - 1) continue;
                 bool all_low = true;
-                for (int p = first; p <= last; ++p) all_low = all_low && !in_.is_high(tours_.at(from, p));
+                for (int p = first; p <= last; ++p)
+                    all_low = all_low && !in_.is_high(tours_.at(from, p));
                 if (!all_low) continue;
                 const int head = tours_.at(from, first);
                 const bool u_first = first == i;
@@ -406,21 +426,21 @@ class LocalSearch::Descent {
             // or_opt: a segment with u at one end lands next to v.
             for (int length = 1; length <= 3; ++length) {
                 for (int forward = 0; forward < (length == 1 ? 1 : 2); ++forward) {
-                const int first = forward ? i : i - length + 1;
-                const int last = first + length - 1;
-                if (first < 1 || last > n - 1 || (j >= first && j <= last)) continue;
-                const bool u_first = first == i;
-                // After v, u must lead; before v, u must trail.
-                for (int side = 0; side < 2; ++side) {
-                    const int after = side == 0 ? j : (j + n - 1) % n;
-                    if (after >= first - 1 && after <= last) continue;
-                    const bool reversed = side == 0 ? !u_first : u_first && length > 1;
-                    const OrOpt move{r, first, length, after, reversed};
-                    if (take(move, evaluate(tours_, move), {r},
-                             {tours_.at(r, first), tours_.at(r, last), tours_.at(r, first - 1), tours_.at(r, last + 1),
-                              tours_.at(r, after), tours_.at(r, after + 1)}))
-                        return true;
-                }
+                    const int first = forward ? i : i - length + 1;
+                    const int last = first + length - 1;
+                    if (first < 1 || last > n - 1 || (j >= first && j <= last)) continue;
+                    const bool u_first = first == i;
+                    // After v, u must lead; before v, u must trail.
+                    for (int side = 0; side < 2; ++side) {
+                        const int after = side == 0 ? j : (j + n - 1) % n;
+                        if (after >= first - 1 && after <= last) continue;
+                        const bool reversed = side == 0 ? !u_first : u_first && length > 1;
+                        const OrOpt move{r, first, length, after, reversed};
+                        if (take(move, evaluate(tours_, move), {r},
+                                 {tours_.at(r, first), tours_.at(r, last), tours_.at(r, first - 1),
+                                  tours_.at(r, last + 1), tours_.at(r, after), tours_.at(r, after + 1)}))
+                            return true;
+                    }
                 }
             }
         }
@@ -432,7 +452,8 @@ class LocalSearch::Descent {
         const int from = tours_.round_of_low(u);
         const double removed = removal_km(tours_, from, u);
         auto touched = [&](int r, int after) {
-            return std::array<int, 5>{u, tours_.prev(from, u), tours_.next(from, u), after, tours_.next(r, after)};
+            return std::array<int, 5>{u, tours_.prev(from, u), tours_.next(from, u), after,
+                                      tours_.next(r, after)};
         };
         if (limits_) {
             for (int v : nb_.of(u)) {
@@ -453,7 +474,7 @@ class LocalSearch::Descent {
         double best_delta = 0;
         for (int r = 0; r < tours_.rounds(); ++r) {
             if (r == from) continue;
-            const Slots& cached = slots(r, u);
+            const Slots &cached = slots(r, u);
             if (cached.after[0] >= 0 && removed + cached.km[0] < best_delta) {
                 best = RelocateLow{u, r, cached.after[0]};
                 best_delta = removed + cached.km[0];
@@ -466,8 +487,8 @@ class LocalSearch::Descent {
 
     // The three cheapest slots for `node` in `round` next to one of its neighbours,
     // cached until the round changes (HGS's SWAP* keeps the same three).
-    const Slots& slots(int round, int node) {
-        Slots& cached = slots_[idx(round) * idx(in_.node_count()) + idx(node)];
+    const Slots &slots(int round, int node) {
+        Slots &cached = slots_[idx(round) * idx(in_.node_count()) + idx(node)];
         if (cached.version == version_[idx(round)]) return cached;
         cached = Slots{};
         cached.version = version_[idx(round)];
@@ -477,9 +498,11 @@ class LocalSearch::Descent {
                 if (after == node) continue;
                 const double km = insertion_km(tours_, round, after, node, -1);
                 int at = 3;
-                while (at > 0 && (cached.after[at - 1] < 0 || km < cached.km[at - 1])) --at;
+                while (at > 0 && (cached.after[at - 1] < 0 || km < cached.km[at - 1]))
+                    --at;
                 bool seen = false;
-                for (int i = 0; i < 3; ++i) seen = seen || cached.after[i] == after;
+                for (int i = 0; i < 3; ++i)
+                    seen = seen || cached.after[i] == after;
                 if (at == 3 || seen) continue;
                 for (int i = 2; i > at; --i) {
                     cached.after[i] = cached.after[i - 1];
@@ -497,7 +520,7 @@ class LocalSearch::Descent {
     std::pair<int, double> best_slot(int round, int node, int gone) {
         int best_after = tours_.prev(round, gone);
         double best = insertion_km(tours_, round, best_after, node, gone);
-        const Slots& cached = slots(round, node);
+        const Slots &cached = slots(round, node);
         for (int i = 0; i < 3; ++i) {
             const int after = cached.after[i];
             if (after < 0 || after == gone || tours_.next(round, after) == gone) continue;
@@ -505,7 +528,7 @@ class LocalSearch::Descent {
                 best = cached.km[i];
                 best_after = after;
             }
-            break;  // sorted: the first usable one is the best
+            break; // sorted: the first usable one is the best
         }
         return {best_after, best};
     }
@@ -523,18 +546,18 @@ class LocalSearch::Descent {
             const double delta = removed_u + removal_km(tours_, b, w) + u_km + w_km;
             const SwapLow move{u, w, u_after, w_after};
             if (take(move, delta, {a, b},
-                     {u, w, tours_.prev(a, u), tours_.next(a, u), tours_.prev(b, w), tours_.next(b, w), u_after,
-                      w_after, tours_.next(b, u_after), tours_.next(a, w_after)}))
+                     {u, w, tours_.prev(a, u), tours_.next(a, u), tours_.prev(b, w), tours_.next(b, w),
+                      u_after, w_after, tours_.next(b, u_after), tours_.next(a, w_after)}))
                 return true;
         }
         return false;
     }
 
-    const Instance& in_;
-    const Neighbours& nb_;
+    const Instance &in_;
+    const Neighbours &nb_;
     Tours tours_;
     std::vector<Slots> slots_;
-    std::vector<int> version_;  // per round, bumped by every accepted move
+    std::vector<int> version_; // per round, bumped by every accepted move
     bool limits_;
     // With limits, moves whose plain delta is below this are re-cut and judged.
     double screen_km_ = 0;
@@ -545,14 +568,14 @@ class LocalSearch::Descent {
     std::vector<std::vector<int>> saved_;
 };
 
-LocalSearch::LocalSearch(const Instance& instance, int neighbour_count)
+LocalSearch::LocalSearch(const Instance &instance, int neighbour_count)
     : instance_(instance), neighbours_(instance, neighbour_count) {}
 
-double LocalSearch::run(RoundOrders& orders, Rng& rng) {
+double LocalSearch::run(RoundOrders &orders, Rng &rng) {
     Descent descent(instance_, neighbours_, orders, instance_.has_limits(), rng);
     const double km = descent.run();
     orders = descent.orders();
     return km;
 }
 
-}  // namespace lookout::solver
+} // namespace lookout::solver

@@ -19,7 +19,7 @@ struct SearchCase {
     bool sortie_limit;
 };
 
-Forest make_forest(const SearchCase& c, std::uint64_t seed) {
+Forest make_forest(const SearchCase &c, std::uint64_t seed) {
     RandomForestSpec spec;
     spec.high = c.high;
     spec.low = c.low;
@@ -50,19 +50,22 @@ TEST_P(LocalSearchPass, NeverIncreasesKmAndKeepsOrdersValid) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    RandomForests, LocalSearchPass,
-    ::testing::Values(SearchCase{5, 20, 1, Crs::planar, false}, SearchCase{5, 30, 2, Crs::planar, false},
-                      SearchCase{4, 30, 3, Crs::wgs84, false}, SearchCase{0, 25, 2, Crs::planar, false},
-                      SearchCase{5, 30, 2, Crs::planar, true}, SearchCase{3, 20, 3, Crs::wgs84, true},
-                      SearchCase{20, 180, 2, Crs::planar, false}));
+INSTANTIATE_TEST_SUITE_P(RandomForests,
+                         LocalSearchPass,
+                         ::testing::Values(SearchCase{5, 20, 1, Crs::planar, false},
+                                           SearchCase{5, 30, 2, Crs::planar, false},
+                                           SearchCase{4, 30, 3, Crs::wgs84, false},
+                                           SearchCase{0, 25, 2, Crs::planar, false},
+                                           SearchCase{5, 30, 2, Crs::planar, true},
+                                           SearchCase{3, 20, 3, Crs::wgs84, true},
+                                           SearchCase{20, 180, 2, Crs::planar, false}));
 
 TEST(LocalSearch, ReachesATwoOptLocalOptimum) {
     RandomForestSpec spec;
     spec.high = 8;
     spec.low = 24;
     const Instance instance(random_forest(spec, 11));
-    LocalSearch search(instance, instance.node_count());  // full neighbour lists
+    LocalSearch search(instance, instance.node_count()); // full neighbour lists
     Rng rng(3);
     RoundOrders orders = random_chromosome(instance, rng);
     search.run(orders, rng);
@@ -80,10 +83,10 @@ TEST(LocalSearch, UncrossesACrossedTour) {
     forest.rounds = 1;
     forest.points = {{"A", Level::high, {0, 1}}, {"B", Level::high, {1, 1}}, {"C", Level::high, {1, 0}}};
     const Instance instance(forest);
-    RoundOrders orders{{2, 1, 3}};  // base (1,1) (0,1) (1,0): two crossing legs
+    RoundOrders orders{{2, 1, 3}}; // base (1,1) (0,1) (1,0): two crossing legs
     LocalSearch search(instance, 3);
     Rng rng(1);
-    EXPECT_NEAR(search.run(orders, rng), 4.0, 1e-12);  // the square's perimeter
+    EXPECT_NEAR(search.run(orders, rng), 4.0, 1e-12); // the square's perimeter
 }
 
 // Each move's evaluate() is the change of the plain tour lengths its apply() makes.
@@ -93,12 +96,13 @@ TEST(Moves, EvaluateMatchesApply) {
     spec.low = 16;
     const Instance instance(random_forest(spec, 5));
     Rng rng(9);
-    auto total = [](const Tours& tours) {
+    auto total = [](const Tours &tours) {
         double km = 0;
-        for (int r = 0; r < tours.rounds(); ++r) km += tours.tour_km(r);
+        for (int r = 0; r < tours.rounds(); ++r)
+            km += tours.tour_km(r);
         return km;
     };
-    auto check = [&](Tours& tours, const auto& move) {
+    auto check = [&](Tours &tours, const auto &move) {
         const double before = total(tours);
         const double delta = evaluate(tours, move);
         apply(tours, move);
@@ -122,7 +126,8 @@ TEST(Moves, EvaluateMatchesApply) {
         const int from = tours.round_of_low(u), to = 1 - from;
         const int p = tours.position(from, u);
         int chain = 1;
-        while (chain < 3 && p + chain < tours.size(from) && !instance.is_high(tours.at(from, p + chain))) ++chain;
+        while (chain < 3 && p + chain < tours.size(from) && !instance.is_high(tours.at(from, p + chain)))
+            ++chain;
         check(tours, RelocateLow{u, to, tours.at(to, rng.uniform_int(0, tours.size(to) - 1)),
                                  rng.uniform_int(1, chain), rng.chance(0.5)});
 
@@ -133,7 +138,8 @@ TEST(Moves, EvaluateMatchesApply) {
         if (instance.is_high(v)) continue;
         auto other_than = [&](int round, int gone) {
             int x = gone;
-            while (x == gone) x = tours.at(round, rng.uniform_int(0, tours.size(round) - 1));
+            while (x == gone)
+                x = tours.at(round, rng.uniform_int(0, tours.size(round) - 1));
             return x;
         };
         check(tours, SwapLow{w, v, other_than(b_round, v), other_than(a_round, w)});
@@ -156,5 +162,5 @@ TEST(Neighbours, NearestFirstWithoutSelf) {
     }
 }
 
-}  // namespace
-}  // namespace lookout::solver
+} // namespace
+} // namespace lookout::solver

@@ -20,13 +20,13 @@ struct TinyCase {
     bool sortie_limit;
 };
 
-Forest make_forest(const TinyCase& c, std::uint64_t seed) {
+Forest make_forest(const TinyCase &c, std::uint64_t seed) {
     RandomForestSpec spec;
     spec.high = c.high;
     spec.low = c.low;
     spec.rounds = c.rounds;
     spec.crs = c.crs;
-    if (c.sortie_limit) spec.max_sortie_km = 3 * spec.side_km;  // several sorties a round
+    if (c.sortie_limit) spec.max_sortie_km = 3 * spec.side_km; // several sorties a round
     return random_forest(spec, seed);
 }
 
@@ -45,18 +45,23 @@ TEST_P(MemeticVsExact, FindsTheOptimum) {
         const double optimum_km = run_exact(instance, SolveOptions{}).plan.total_km;
         for (std::uint64_t seed = 1; seed <= 3; ++seed) {
             const SolveResult result = run_memetic(instance, memetic_options(seed));
-            EXPECT_NEAR(result.plan.total_km, optimum_km, 1e-6) << "forest " << forest_seed << " seed " << seed;
+            EXPECT_NEAR(result.plan.total_km, optimum_km, 1e-6)
+                << "forest " << forest_seed << " seed " << seed;
             EXPECT_TRUE(check_feasible(instance, result.plan).empty());
         }
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    TinyForests, MemeticVsExact,
-    ::testing::Values(TinyCase{3, 6, 1, Crs::planar, false}, TinyCase{3, 9, 2, Crs::planar, false},
-                      TinyCase{2, 8, 3, Crs::planar, false}, TinyCase{4, 8, 2, Crs::wgs84, false},
-                      TinyCase{0, 10, 2, Crs::planar, false}, TinyCase{3, 6, 1, Crs::planar, true},
-                      TinyCase{3, 8, 2, Crs::planar, true}, TinyCase{2, 7, 3, Crs::wgs84, true}));
+INSTANTIATE_TEST_SUITE_P(TinyForests,
+                         MemeticVsExact,
+                         ::testing::Values(TinyCase{3, 6, 1, Crs::planar, false},
+                                           TinyCase{3, 9, 2, Crs::planar, false},
+                                           TinyCase{2, 8, 3, Crs::planar, false},
+                                           TinyCase{4, 8, 2, Crs::wgs84, false},
+                                           TinyCase{0, 10, 2, Crs::planar, false},
+                                           TinyCase{3, 6, 1, Crs::planar, true},
+                                           TinyCase{3, 8, 2, Crs::planar, true},
+                                           TinyCase{2, 7, 3, Crs::wgs84, true}));
 
 class MemeticFeasible : public ::testing::TestWithParam<TinyCase> {};
 
@@ -74,11 +79,13 @@ TEST_P(MemeticFeasible, PlanPassesCheckFeasible) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    RandomForests, MemeticFeasible,
-    ::testing::Values(TinyCase{10, 50, 2, Crs::planar, false}, TinyCase{8, 40, 3, Crs::wgs84, false},
-                      TinyCase{10, 50, 2, Crs::planar, true}, TinyCase{6, 40, 1, Crs::wgs84, true},
-                      TinyCase{0, 40, 2, Crs::planar, true}));
+INSTANTIATE_TEST_SUITE_P(RandomForests,
+                         MemeticFeasible,
+                         ::testing::Values(TinyCase{10, 50, 2, Crs::planar, false},
+                                           TinyCase{8, 40, 3, Crs::wgs84, false},
+                                           TinyCase{10, 50, 2, Crs::planar, true},
+                                           TinyCase{6, 40, 1, Crs::wgs84, true},
+                                           TinyCase{0, 40, 2, Crs::planar, true}));
 
 TEST(Memetic, SameSeedSamePlan) {
     const Instance instance(make_forest(TinyCase{8, 40, 2, Crs::planar, true}, 4));
@@ -102,7 +109,7 @@ TEST(Memetic, StopTokenEndsTheRunWithTheBestSoFar) {
     SolveOptions options = memetic_options(1);
     options.generations = 100000;
     options.stop = source.get_token();
-    options.on_progress = [&](const Progress& progress) {
+    options.on_progress = [&](const Progress &progress) {
         if (progress.generation == 5) source.request_stop();
     };
     const SolveResult result = run_memetic(instance, options);
@@ -128,7 +135,7 @@ TEST(Memetic, ReportsProgressOncePerGeneration) {
     SolveOptions options = memetic_options(3);
     options.generations = 40;
     int calls = 0, last_generation = 0;
-    options.on_progress = [&](const Progress& progress) {
+    options.on_progress = [&](const Progress &progress) {
         ++calls;
         EXPECT_EQ(progress.generation, last_generation + 1);
         EXPECT_EQ(progress.generations, 40);
@@ -154,5 +161,5 @@ TEST(Memetic, HonoursTheTimeLimit) {
     EXPECT_TRUE(check_feasible(instance, result.plan).empty());
 }
 
-}  // namespace
-}  // namespace lookout::solver
+} // namespace
+} // namespace lookout::solver
