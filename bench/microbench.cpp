@@ -22,7 +22,7 @@ using namespace lookout::solver;
 
 // A tiny reader of the forest document (bench/instances/*.json): the benchmarks link
 // the solver only, not the api layer.
-Forest read_forest(const std::string &name) {
+Forest read_forest(const std::string& name) {
     const std::string path = std::string(LOOKOUT_BENCH_INSTANCES) + "/" + name + ".json";
     std::ifstream in(path);
     if (!in) throw std::runtime_error("cannot open " + path);
@@ -30,40 +30,40 @@ Forest read_forest(const std::string &name) {
     Forest forest;
     forest.name = doc.at("name").get<std::string>();
     forest.crs = doc.value("crs", "planar") == "wgs84" ? Crs::wgs84 : Crs::planar;
-    auto coord = [&](const nlohmann::json &at) {
+    auto coord = [&](const nlohmann::json& at) {
         return forest.crs == Crs::wgs84 ? Coord{at.at("lon").get<double>(), at.at("lat").get<double>()}
                                         : Coord{at.at("x").get<double>(), at.at("y").get<double>()};
     };
     forest.base = coord(doc.at("base"));
     forest.rounds = doc.value("rounds", 2);
     if (doc.contains("uav")) {
-        const auto &uav = doc.at("uav");
+        const auto& uav = doc.at("uav");
         if (uav.contains("max_leg_km")) forest.uav.max_leg_km = uav.at("max_leg_km").get<double>();
         if (uav.contains("max_sortie_km")) forest.uav.max_sortie_km = uav.at("max_sortie_km").get<double>();
     }
-    for (const auto &point : doc.at("points"))
+    for (const auto& point : doc.at("points"))
         forest.points.push_back({point.at("name").get<std::string>(),
                                  point.at("level") == "high" ? Level::high : Level::low, coord(point)});
     return forest;
 }
 
-const Instance &instance(const std::string &name) {
+const Instance& instance(const std::string& name) {
     static std::map<std::string, std::unique_ptr<Instance>> cache;
-    auto &slot = cache[name];
+    auto& slot = cache[name];
     if (!slot) slot = std::make_unique<Instance>(read_forest(name));
     return *slot;
 }
 
-void orders_km_bench(benchmark::State &state, const std::string &name) {
-    const Instance &forest = instance(name);
+void orders_km_bench(benchmark::State& state, const std::string& name) {
+    const Instance& forest = instance(name);
     Rng rng(1);
     const RoundOrders orders = random_chromosome(forest, rng);
     for (auto _ : state)
         benchmark::DoNotOptimize(orders_km(forest, orders));
 }
 
-void decode_bench(benchmark::State &state, const std::string &name) {
-    const Instance &forest = instance(name);
+void decode_bench(benchmark::State& state, const std::string& name) {
+    const Instance& forest = instance(name);
     Rng rng(1);
     const RoundOrders orders = random_chromosome(forest, rng);
     for (auto _ : state)
@@ -71,8 +71,8 @@ void decode_bench(benchmark::State &state, const std::string &name) {
 }
 
 // One generation of the paper's MSGA (population 20), the initial population included.
-void msga_generation_bench(benchmark::State &state, const std::string &name) {
-    const Instance &forest = instance(name);
+void msga_generation_bench(benchmark::State& state, const std::string& name) {
+    const Instance& forest = instance(name);
     SolveOptions options;
     options.algorithm = Algorithm::msga;
     options.generations = 1;
@@ -81,8 +81,8 @@ void msga_generation_bench(benchmark::State &state, const std::string &name) {
 }
 
 // One descent to a local optimum from a random chromosome.
-void local_search_bench(benchmark::State &state, const std::string &name) {
-    const Instance &forest = instance(name);
+void local_search_bench(benchmark::State& state, const std::string& name) {
+    const Instance& forest = instance(name);
     LocalSearch search(forest, 30);
     Rng rng(1);
     const RoundOrders start = random_chromosome(forest, rng);
@@ -93,8 +93,8 @@ void local_search_bench(benchmark::State &state, const std::string &name) {
     }
 }
 
-void exact_bench(benchmark::State &state, const std::string &name) {
-    const Instance &forest = instance(name);
+void exact_bench(benchmark::State& state, const std::string& name) {
+    const Instance& forest = instance(name);
     for (auto _ : state)
         benchmark::DoNotOptimize(run_exact(forest, SolveOptions{}));
 }
@@ -113,6 +113,6 @@ BENCHMARK_CAPTURE(local_search_bench, wgs84_sortie_limit, "wgs84-blackforest-s01
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(exact_bench, case1, "case1-s01")->Unit(benchmark::kMillisecond);
 
-} // namespace
+}  // namespace
 
 BENCHMARK_MAIN();

@@ -27,7 +27,7 @@ double power3(int exponent) {
 
 // Rounds that can hold low points: more rounds than low points are necessarily empty
 // of low points (they fly the high points only).
-int distribution_stages(const Instance &instance) {
+int distribution_stages(const Instance& instance) {
     const int low = static_cast<int>(instance.low().size());
     return std::max(1, std::min(instance.rounds(), low));
 }
@@ -36,7 +36,7 @@ int distribution_stages(const Instance &instance) {
 // visits is high_mask | (a subset of the low bits).
 class SubsetSolver {
   public:
-    explicit SubsetSolver(const Instance &instance)
+    explicit SubsetSolver(const Instance& instance)
         : instance_(instance), n_(instance.point_count()), low_(static_cast<int>(instance.low().size())) {
         node_of_bit_.assign(instance.low().begin(), instance.low().end());
         node_of_bit_.insert(node_of_bit_.end(), instance.high().begin(), instance.high().end());
@@ -70,7 +70,7 @@ class SubsetSolver {
     double leg_km(int from_bit, int to_bit) const {
         return leg_km_[static_cast<std::size_t>((from_bit + 1) * (n_ + 1) + to_bit + 1)];
     }
-    double &path(Mask mask, int last) {
+    double& path(Mask mask, int last) {
         return path_km_[static_cast<std::size_t>(mask) * static_cast<std::size_t>(n_) +
                         static_cast<std::size_t>(last)];
     }
@@ -84,15 +84,15 @@ class SubsetSolver {
             path(Mask{1} << j, j) = leg_km(-1, j);
         // Pulling from the row of mask \ {j} reads and writes two contiguous rows.
         for (Mask mask = 1; mask < full; ++mask) {
-            if ((mask & (mask - 1)) == 0) continue; // single points are set above
+            if ((mask & (mask - 1)) == 0) continue;  // single points are set above
             for (Mask ends = mask; ends != 0; ends &= ends - 1) {
                 const int j = std::countr_zero(ends);
                 const Mask previous = mask ^ Mask { 1 } << j;
-                const double *row = &path(previous, 0);
+                const double* row = &path(previous, 0);
                 double best = kInf;
                 for (Mask before = previous; before != 0; before &= before - 1) {
                     const int i = std::countr_zero(before);
-                    if (row[i] > max_sortie_km_) continue; // a longer path only grows
+                    if (row[i] > max_sortie_km_) continue;  // a longer path only grows
                     best = std::min(best, row[i] + leg_km(i, j));
                 }
                 path(mask, j) = best;
@@ -145,8 +145,8 @@ class SubsetSolver {
         for (Mask u = 0; u <= all; ++u)
             best_[0][u] = low_round_km(u);
         for (int k = 2; k <= stages; ++k) {
-            auto &table = best_[static_cast<std::size_t>(k - 1)];
-            const auto &previous = best_[static_cast<std::size_t>(k - 2)];
+            auto& table = best_[static_cast<std::size_t>(k - 1)];
+            const auto& previous = best_[static_cast<std::size_t>(k - 2)];
             table.assign(static_cast<std::size_t>(all) + 1, kInf);
             table[0] = previous[0] + low_round_km(0);
             // The last stage needs only the whole set.
@@ -169,7 +169,7 @@ class SubsetSolver {
 
     // Cheapest (km, set of the first round) for u: the first round takes u's lowest
     // point and any subset of the others, the remaining rounds cost previous[u \ set].
-    std::pair<double, Mask> best_split(Mask u, const std::vector<double> &previous) const {
+    std::pair<double, Mask> best_split(Mask u, const std::vector<double>& previous) const {
         const Mask first = u & (~u + 1);
         const Mask rest = u ^ first;
         std::pair<double, Mask> best{kInf, 0};
@@ -229,7 +229,7 @@ class SubsetSolver {
         return {stops.rbegin(), stops.rend()};
     }
 
-    const Instance &instance_;
+    const Instance& instance_;
     int n_ = 0;
     int low_ = 0;
     std::vector<int> node_of_bit_;
@@ -240,9 +240,9 @@ class SubsetSolver {
     std::vector<std::vector<double>> best_;
 };
 
-} // namespace
+}  // namespace
 
-void require_exact_size(const Instance &instance) {
+void require_exact_size(const Instance& instance) {
     const int points = instance.point_count();
     const bool split = instance.has_limits();
     const int limit = split ? kExactMaxPointsWithSorties : kExactMaxPoints;
@@ -260,7 +260,7 @@ void require_exact_size(const Instance &instance) {
                                  " (use the memetic algorithm)");
 }
 
-SolveResult run_exact(const Instance &instance, const SolveOptions &options) {
+SolveResult run_exact(const Instance& instance, const SolveOptions& options) {
     require_exact_size(instance);
     SolveResult result;
     result.plan = SubsetSolver(instance).solve();
@@ -272,4 +272,4 @@ SolveResult run_exact(const Instance &instance, const SolveOptions &options) {
     return result;
 }
 
-} // namespace lookout::solver
+}  // namespace lookout::solver

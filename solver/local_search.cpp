@@ -20,11 +20,11 @@ constexpr double kScreenShare = 0.15;
 
 std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
-} // namespace
+}  // namespace
 
 // ---------------------------------------------------------------- Neighbours
 
-Neighbours::Neighbours(const Instance &instance, int k) {
+Neighbours::Neighbours(const Instance& instance, int k) {
     const int n = instance.node_count();
     k_ = std::max(0, std::min(k, n - 1));
     lists_.resize(idx(n) * idx(k_));
@@ -48,7 +48,7 @@ std::span<const int> Neighbours::of(int node) const { return {lists_.data() + id
 
 // ---------------------------------------------------------------- Tours
 
-Tours::Tours(const Instance &instance, const RoundOrders &orders) : instance_(&instance) {
+Tours::Tours(const Instance& instance, const RoundOrders& orders) : instance_(&instance) {
     tour_.resize(orders.size());
     pos_.assign(orders.size(), std::vector<int>(idx(instance.node_count()), -1));
     for (std::size_t r = 0; r < orders.size(); ++r) {
@@ -66,7 +66,7 @@ int Tours::round_of_low(int node) const {
 }
 
 double Tours::tour_km(int round) const {
-    const auto &tour = tour_[idx(round)];
+    const auto& tour = tour_[idx(round)];
     double km = 0;
     for (std::size_t i = 0; i < tour.size(); ++i)
         km += instance_->km(tour[i], tour[(i + 1) % tour.size()]);
@@ -81,8 +81,8 @@ RoundOrders Tours::orders() const {
 }
 
 void Tours::reindex(int round, int from, int to) {
-    auto &tour = tour_[idx(round)];
-    auto &pos = pos_[idx(round)];
+    auto& tour = tour_[idx(round)];
+    auto& pos = pos_[idx(round)];
     for (int p = from; p <= to; ++p)
         pos[idx(tour[idx(p)])] = p;
 }
@@ -97,13 +97,13 @@ void Tours::reverse_path(int round, int first, int last) {
         first = from;
         last = to;
     }
-    auto &tour = tour_[idx(round)];
+    auto& tour = tour_[idx(round)];
     std::reverse(tour.begin() + first, tour.begin() + last + 1);
     reindex(round, first, last);
 }
 
 void Tours::move_segment(int round, int first, int length, int after, bool reversed) {
-    auto &tour = tour_[idx(round)];
+    auto& tour = tour_[idx(round)];
     const auto begin = tour.begin();
     int lo, hi, seg;
     if (after >= first + length) {
@@ -124,7 +124,7 @@ void Tours::move_segment(int round, int first, int length, int after, bool rever
 
 void Tours::erase(int round, int node) {
     const int p = position(round, node);
-    auto &tour = tour_[idx(round)];
+    auto& tour = tour_[idx(round)];
     tour.erase(tour.begin() + p);
     pos_[idx(round)][idx(node)] = -1;
     reindex(round, p, size(round) - 1);
@@ -132,13 +132,13 @@ void Tours::erase(int round, int node) {
 
 void Tours::insert_after(int round, int after_node, int node) {
     const int p = position(round, after_node) + 1;
-    auto &tour = tour_[idx(round)];
+    auto& tour = tour_[idx(round)];
     tour.insert(tour.begin() + p, node);
     reindex(round, p, size(round) - 1);
 }
 
 std::vector<int> Tours::erase_segment(int round, int first, int length) {
-    auto &tour = tour_[idx(round)];
+    auto& tour = tour_[idx(round)];
     const auto begin = tour.begin() + first;
     std::vector<int> nodes(begin, begin + length);
     tour.erase(begin, begin + length);
@@ -150,7 +150,7 @@ std::vector<int> Tours::erase_segment(int round, int first, int length) {
 
 void Tours::insert_after(int round, int after_node, std::span<const int> nodes) {
     const int p = position(round, after_node) + 1;
-    auto &tour = tour_[idx(round)];
+    auto& tour = tour_[idx(round)];
     tour.insert(tour.begin() + p, nodes.begin(), nodes.end());
     reindex(round, p, size(round) - 1);
 }
@@ -164,17 +164,17 @@ void Tours::restore(int round, std::vector<int> tour) {
 
 // ---------------------------------------------------------------- moves
 
-double evaluate(const Tours &tours, const TwoOpt &move) {
-    const Instance &in = tours.instance();
+double evaluate(const Tours& tours, const TwoOpt& move) {
+    const Instance& in = tours.instance();
     const int ta = tours.at(move.round, move.a), ta1 = tours.at(move.round, move.a + 1);
     const int tb = tours.at(move.round, move.b), tb1 = tours.at(move.round, move.b + 1);
     return in.km(ta, tb) + in.km(ta1, tb1) - in.km(ta, ta1) - in.km(tb, tb1);
 }
 
-void apply(Tours &tours, const TwoOpt &move) { tours.reverse_path(move.round, move.a + 1, move.b); }
+void apply(Tours& tours, const TwoOpt& move) { tours.reverse_path(move.round, move.a + 1, move.b); }
 
-double evaluate(const Tours &tours, const OrOpt &move) {
-    const Instance &in = tours.instance();
+double evaluate(const Tours& tours, const OrOpt& move) {
+    const Instance& in = tours.instance();
     const int r = move.round;
     const int first = tours.at(r, move.first), last = tours.at(r, move.first + move.length - 1);
     const int before = tours.at(r, move.first - 1), behind = tours.at(r, move.first + move.length);
@@ -185,31 +185,31 @@ double evaluate(const Tours &tours, const OrOpt &move) {
     return removed + inserted - in.km(x, y);
 }
 
-void apply(Tours &tours, const OrOpt &move) {
+void apply(Tours& tours, const OrOpt& move) {
     tours.move_segment(move.round, move.first, move.length, move.after, move.reversed);
 }
 
 namespace {
 
 // Distance saved by taking `node` out of `round`.
-double removal_km(const Tours &tours, int round, int node) {
-    const Instance &in = tours.instance();
+double removal_km(const Tours& tours, int round, int node) {
+    const Instance& in = tours.instance();
     const int p = tours.prev(round, node), s = tours.next(round, node);
     return in.km(p, s) - in.km(p, node) - in.km(node, s);
 }
 
 // Cost of putting `node` after `after` in `round`, as if `gone` had left the round.
-double insertion_km(const Tours &tours, int round, int after, int node, int gone) {
-    const Instance &in = tours.instance();
+double insertion_km(const Tours& tours, int round, int after, int node, int gone) {
+    const Instance& in = tours.instance();
     int y = tours.next(round, after);
     if (y == gone) y = tours.next(round, gone);
     return in.km(after, node) + in.km(node, y) - in.km(after, y);
 }
 
-} // namespace
+}  // namespace
 
-double evaluate(const Tours &tours, const RelocateLow &move) {
-    const Instance &in = tours.instance();
+double evaluate(const Tours& tours, const RelocateLow& move) {
+    const Instance& in = tours.instance();
     const int from = tours.round_of_low(move.node);
     const int p = tours.position(from, move.node);
     const int first = move.node, last = tours.at(from, p + move.length - 1);
@@ -221,21 +221,21 @@ double evaluate(const Tours &tours, const RelocateLow &move) {
     return removed + inserted - in.km(x, y);
 }
 
-void apply(Tours &tours, const RelocateLow &move) {
+void apply(Tours& tours, const RelocateLow& move) {
     const int from = tours.round_of_low(move.node);
     std::vector<int> nodes = tours.erase_segment(from, tours.position(from, move.node), move.length);
     if (move.reversed) std::reverse(nodes.begin(), nodes.end());
     tours.insert_after(move.to_round, move.after, nodes);
 }
 
-double evaluate(const Tours &tours, const SwapLow &move) {
+double evaluate(const Tours& tours, const SwapLow& move) {
     const int a = tours.round_of_low(move.u), b = tours.round_of_low(move.w);
     return removal_km(tours, a, move.u) + removal_km(tours, b, move.w) +
            insertion_km(tours, b, move.u_after, move.u, move.w) +
            insertion_km(tours, a, move.w_after, move.w, move.u);
 }
 
-void apply(Tours &tours, const SwapLow &move) {
+void apply(Tours& tours, const SwapLow& move) {
     const int a = tours.round_of_low(move.u), b = tours.round_of_low(move.w);
     tours.erase(a, move.u);
     tours.erase(b, move.w);
@@ -256,11 +256,11 @@ class LocalSearch::Descent {
     };
 
   public:
-    Descent(const Instance &instance,
-            const Neighbours &neighbours,
-            const RoundOrders &orders,
+    Descent(const Instance& instance,
+            const Neighbours& neighbours,
+            const RoundOrders& orders,
             bool limits,
-            Rng &rng)
+            Rng& rng)
         : in_(instance), nb_(neighbours), tours_(instance, orders), limits_(limits) {
         queued_.assign(idx(instance.node_count()), false);
         std::vector<int> points(idx(instance.point_count()));
@@ -288,7 +288,7 @@ class LocalSearch::Descent {
             const int u = queue_[head_++];
             queued_[idx(u)] = false;
             if (improve(u)) push(u);
-            if (head_ > 4096 && head_ * 2 > queue_.size()) { // keep the queue small
+            if (head_ > 4096 && head_ * 2 > queue_.size()) {  // keep the queue small
                 queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head_));
                 head_ = 0;
             }
@@ -315,7 +315,7 @@ class LocalSearch::Descent {
     // the move is applied, the touched rounds re-cut, and undone unless they got
     // shorter: the plain delta only screens (a plain loss can be a split gain).
     template <typename Move>
-    bool take(const Move &move,
+    bool take(const Move& move,
               double delta,
               std::initializer_list<int> rounds,
               std::initializer_list<int> touched) {
@@ -328,7 +328,7 @@ class LocalSearch::Descent {
                 ++version_[idx(r)];
             for (int r : rounds) {
                 cost_[idx(r)] += delta;
-                delta = 0; // a two-round move books its whole delta once
+                delta = 0;  // a two-round move books its whole delta once
             }
             return true;
         }
@@ -474,7 +474,7 @@ class LocalSearch::Descent {
         double best_delta = 0;
         for (int r = 0; r < tours_.rounds(); ++r) {
             if (r == from) continue;
-            const Slots &cached = slots(r, u);
+            const Slots& cached = slots(r, u);
             if (cached.after[0] >= 0 && removed + cached.km[0] < best_delta) {
                 best = RelocateLow{u, r, cached.after[0]};
                 best_delta = removed + cached.km[0];
@@ -487,8 +487,8 @@ class LocalSearch::Descent {
 
     // The three cheapest slots for `node` in `round` next to one of its neighbours,
     // cached until the round changes (HGS's SWAP* keeps the same three).
-    const Slots &slots(int round, int node) {
-        Slots &cached = slots_[idx(round) * idx(in_.node_count()) + idx(node)];
+    const Slots& slots(int round, int node) {
+        Slots& cached = slots_[idx(round) * idx(in_.node_count()) + idx(node)];
         if (cached.version == version_[idx(round)]) return cached;
         cached = Slots{};
         cached.version = version_[idx(round)];
@@ -520,7 +520,7 @@ class LocalSearch::Descent {
     std::pair<int, double> best_slot(int round, int node, int gone) {
         int best_after = tours_.prev(round, gone);
         double best = insertion_km(tours_, round, best_after, node, gone);
-        const Slots &cached = slots(round, node);
+        const Slots& cached = slots(round, node);
         for (int i = 0; i < 3; ++i) {
             const int after = cached.after[i];
             if (after < 0 || after == gone || tours_.next(round, after) == gone) continue;
@@ -528,7 +528,7 @@ class LocalSearch::Descent {
                 best = cached.km[i];
                 best_after = after;
             }
-            break; // sorted: the first usable one is the best
+            break;  // sorted: the first usable one is the best
         }
         return {best_after, best};
     }
@@ -553,11 +553,11 @@ class LocalSearch::Descent {
         return false;
     }
 
-    const Instance &in_;
-    const Neighbours &nb_;
+    const Instance& in_;
+    const Neighbours& nb_;
     Tours tours_;
     std::vector<Slots> slots_;
-    std::vector<int> version_; // per round, bumped by every accepted move
+    std::vector<int> version_;  // per round, bumped by every accepted move
     bool limits_;
     // With limits, moves whose plain delta is below this are re-cut and judged.
     double screen_km_ = 0;
@@ -568,14 +568,14 @@ class LocalSearch::Descent {
     std::vector<std::vector<int>> saved_;
 };
 
-LocalSearch::LocalSearch(const Instance &instance, int neighbour_count)
+LocalSearch::LocalSearch(const Instance& instance, int neighbour_count)
     : instance_(instance), neighbours_(instance, neighbour_count) {}
 
-double LocalSearch::run(RoundOrders &orders, Rng &rng) {
+double LocalSearch::run(RoundOrders& orders, Rng& rng) {
     Descent descent(instance_, neighbours_, orders, instance_.has_limits(), rng);
     const double km = descent.run();
     orders = descent.orders();
     return km;
 }
 
-} // namespace lookout::solver
+}  // namespace lookout::solver

@@ -15,13 +15,13 @@ namespace lookout::solver {
 // The k nearest other nodes of every node (the base may be one), nearest first.
 class Neighbours {
   public:
-    Neighbours(const Instance &instance, int k);
+    Neighbours(const Instance& instance, int k);
     std::span<const int> of(int node) const;
     int k() const { return k_; }
 
   private:
     int k_ = 0;
-    std::vector<int> lists_; // node * k_ .. node * k_ + k_ - 1
+    std::vector<int> lists_;  // node * k_ .. node * k_ + k_ - 1
 };
 
 // The search representation: one closed tour per round with the base at position 0,
@@ -29,15 +29,15 @@ class Neighbours {
 // round (-1 where a low point flies in another round).
 class Tours {
   public:
-    Tours(const Instance &instance, const RoundOrders &orders);
+    Tours(const Instance& instance, const RoundOrders& orders);
 
-    const Instance &instance() const { return *instance_; }
+    const Instance& instance() const { return *instance_; }
     int rounds() const { return static_cast<int>(tour_.size()); }
     // Nodes in the round's closed tour, base included.
     int size(int round) const { return static_cast<int>(tour_[idx(round)].size()); }
     // The node at a position in 0 .. 2 * size - 1, taken modulo size (size -> base).
     int at(int round, int position) const {
-        const auto &tour = tour_[idx(round)];
+        const auto& tour = tour_[idx(round)];
         const auto p = idx(position);
         return tour[p < tour.size() ? p : p - tour.size()];
     }
@@ -75,7 +75,7 @@ class Tours {
     static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
     void reindex(int round, int from, int to);
 
-    const Instance *instance_;
+    const Instance* instance_;
     std::vector<std::vector<int>> tour_;
     std::vector<std::vector<int>> pos_;
 };
@@ -86,8 +86,8 @@ struct TwoOpt {
     int a = 0;
     int b = 0;
 };
-double evaluate(const Tours &tours, const TwoOpt &move);
-void apply(Tours &tours, const TwoOpt &move);
+double evaluate(const Tours& tours, const TwoOpt& move);
+void apply(Tours& tours, const TwoOpt& move);
 
 // Moves the segment at positions first..first+length-1 (1 <= length <= 3) of a round
 // to between positions after and after+1, reversed when asked.
@@ -98,8 +98,8 @@ struct OrOpt {
     int after = 0;
     bool reversed = false;
 };
-double evaluate(const Tours &tours, const OrOpt &move);
-void apply(Tours &tours, const OrOpt &move);
+double evaluate(const Tours& tours, const OrOpt& move);
+void apply(Tours& tours, const OrOpt& move);
 
 // Moves low point `node`, with the length - 1 low points that follow it in its round
 // (length 1..3), into round `to_round` right after node `after` (the base or a point
@@ -112,8 +112,8 @@ struct RelocateLow {
     int length = 1;
     bool reversed = false;
 };
-double evaluate(const Tours &tours, const RelocateLow &move);
-void apply(Tours &tours, const RelocateLow &move);
+double evaluate(const Tours& tours, const RelocateLow& move);
+void apply(Tours& tours, const RelocateLow& move);
 
 // Exchanges low points u and w of different rounds: u goes into w's round after node
 // u_after, w into u's round after node w_after. An `after` equal to the other point's
@@ -124,8 +124,8 @@ struct SwapLow {
     int u_after = 0;
     int w_after = 0;
 };
-double evaluate(const Tours &tours, const SwapLow &move);
-void apply(Tours &tours, const SwapLow &move);
+double evaluate(const Tours& tours, const SwapLow& move);
+void apply(Tours& tours, const SwapLow& move);
 
 // Runs the moves to a local optimum. Without UAV limits that bind (Instance::has_limits)
 // a move is taken when its plain tour delta is negative. With them a round costs its
@@ -134,18 +134,18 @@ void apply(Tours &tours, const SwapLow &move);
 // Reusable across calls.
 class LocalSearch {
   public:
-    LocalSearch(const Instance &instance, int neighbour_count);
+    LocalSearch(const Instance& instance, int neighbour_count);
 
     // Improves `orders` in place (is_valid kept) and returns orders_km of the result.
     // The rng only orders the first look at the nodes.
-    double run(RoundOrders &orders, Rng &rng);
+    double run(RoundOrders& orders, Rng& rng);
 
-    const Neighbours &neighbours() const { return neighbours_; }
+    const Neighbours& neighbours() const { return neighbours_; }
 
   private:
     class Descent;
-    const Instance &instance_;
+    const Instance& instance_;
     Neighbours neighbours_;
 };
 
-} // namespace lookout::solver
+}  // namespace lookout::solver

@@ -15,20 +15,20 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // HGS-CVRP's population parameters (Vidal 2022), scaled to our smaller instances.
-constexpr int kOffspringPerSurvival = 40; // lambda: the population grows by this before a cull
-constexpr int kEliteCount = 4;            // the best few keep their place whatever their diversity
-constexpr int kCloseCount = 5;            // diversity = mean distance to this many nearest
-constexpr int kNeighbourCount = 20;       // granular neighbour lists of the local search
+constexpr int kOffspringPerSurvival = 40;  // lambda: the population grows by this before a cull
+constexpr int kEliteCount = 4;             // the best few keep their place whatever their diversity
+constexpr int kCloseCount = 5;             // diversity = mean distance to this many nearest
+constexpr int kNeighbourCount = 20;        // granular neighbour lists of the local search
 
 // Generations without a better best before an untimed run ends; more for a larger
 // forest, which improves more slowly.
-int stall_after(const Instance &instance) { return 100 + 2 * instance.point_count(); }
+int stall_after(const Instance& instance) { return 100 + 2 * instance.point_count(); }
 
 // Generations without a better best before the population restarts. An untimed run
 // restarts once, halfway to its end. A timed run restarts instead of ending, and lets a
 // population converge longer first: restarting as often made scale200-s02 end up to
 // 0.5% worse (seeds 1-4, 15 s), since a 200-point population needs ~1000 generations.
-int restart_after(const Instance &instance, bool timed) {
+int restart_after(const Instance& instance, bool timed) {
     return timed ? 2 * stall_after(instance) : stall_after(instance) / 2;
 }
 
@@ -37,13 +37,13 @@ int restart_after(const Instance &instance, bool timed) {
 struct Individual {
     RoundOrders orders;
     double km = 0;
-    std::vector<int> next, prev; // [round * nodes + node], -1 where absent
+    std::vector<int> next, prev;  // [round * nodes + node], -1 where absent
     double biased_fitness = 0;
 };
 
 class Memetic {
   public:
-    Memetic(const Instance &instance, const SolveOptions &options)
+    Memetic(const Instance& instance, const SolveOptions& options)
         : instance_(instance), options_(options), rng_(options.seed),
           local_search_(instance, kNeighbourCount),
           mu_(options.population.value_or(default_population(Algorithm::memetic))),
@@ -115,23 +115,23 @@ class Memetic {
     // Rounds are interchangeable (each holds every high point), so they are sorted by
     // their smallest low point: one plan has one representation, and the distance and
     // the round-exchange crossover compare like with like.
-    void sort_rounds(RoundOrders &orders) const {
-        auto key = [&](const std::vector<int> &order) {
+    void sort_rounds(RoundOrders& orders) const {
+        auto key = [&](const std::vector<int>& order) {
             int smallest = INT_MAX;
             for (int node : order)
                 if (!instance_.is_high(node)) smallest = std::min(smallest, node);
             return smallest;
         };
         std::stable_sort(orders.begin(), orders.end(),
-                         [&](const auto &a, const auto &b) { return key(a) < key(b); });
+                         [&](const auto& a, const auto& b) { return key(a) < key(b); });
     }
 
-    void index(Individual &individual) const {
+    void index(Individual& individual) const {
         const std::size_t size = individual.orders.size() * static_cast<std::size_t>(nodes_);
         individual.next.assign(size, -1);
         individual.prev.assign(size, -1);
         for (std::size_t r = 0; r < individual.orders.size(); ++r) {
-            const auto &order = individual.orders[r];
+            const auto& order = individual.orders[r];
             const std::size_t base = r * static_cast<std::size_t>(nodes_);
             int last = 0;
             for (int node : order) {
@@ -145,7 +145,7 @@ class Memetic {
     }
 
     // Broken-pairs distance (HGS): the share of a's edges that b does not have.
-    double distance(const Individual &a, const Individual &b) const {
+    double distance(const Individual& a, const Individual& b) const {
         int broken = 0, edges = 0;
         for (std::size_t i = 0; i < a.next.size(); ++i) {
             const int succ = a.next[i];
@@ -161,7 +161,7 @@ class Memetic {
         if (individual.km < best_.km - 1e-9 || best_.orders.empty()) best_ = individual;
         std::vector<double> row;
         row.reserve(population_.size() + 1);
-        for (const Individual &other : population_) {
+        for (const Individual& other : population_) {
             const double d = distance(individual, other);
             if (d == 0 && std::abs(other.km - individual.km) < 1e-7) return;
             row.push_back(d);
@@ -220,7 +220,7 @@ class Memetic {
                 if (population_[i].biased_fitness > population_[worst].biased_fitness) worst = i;
             population_.erase(population_.begin() + static_cast<std::ptrdiff_t>(worst));
             distances_.erase(distances_.begin() + static_cast<std::ptrdiff_t>(worst));
-            for (auto &row : distances_)
+            for (auto& row : distances_)
                 row.erase(row.begin() + static_cast<std::ptrdiff_t>(worst));
         }
         update_biased_fitness();
@@ -228,10 +228,10 @@ class Memetic {
 
     // Binary tournament on biased fitness (HGS), in place of the paper's roulette:
     // it weighs diversity as well as km.
-    const Individual &select() {
+    const Individual& select() {
         const int last = static_cast<int>(population_.size()) - 1;
-        const Individual &a = population_[static_cast<std::size_t>(rng_.uniform_int(0, last))];
-        const Individual &b = population_[static_cast<std::size_t>(rng_.uniform_int(0, last))];
+        const Individual& a = population_[static_cast<std::size_t>(rng_.uniform_int(0, last))];
+        const Individual& b = population_[static_cast<std::size_t>(rng_.uniform_int(0, last))];
         return a.biased_fitness <= b.biased_fitness ? a : b;
     }
 
@@ -250,18 +250,18 @@ class Memetic {
     // One generation: two parents, the paper's multi-strategy crossover, adaptive swap
     // mutation, then local search on both children.
     void offspring(int generation) {
-        const Individual &a = select();
-        const Individual &b = select();
+        const Individual& a = select();
+        const Individual& b = select();
         auto [first, second] = multi_strategy_crossover(instance_, a.orders, b.orders, rng_);
-        for (Chromosome *child : {&first, &second}) {
+        for (Chromosome* child : {&first, &second}) {
             if (rng_.chance(adaptive_mutation_rate(generation, generations_, rng_)))
                 swap_mutation(instance_, *child, rng_);
             insert(educate(std::move(*child)));
         }
     }
 
-    const Instance &instance_;
-    const SolveOptions &options_;
+    const Instance& instance_;
+    const SolveOptions& options_;
     Rng rng_;
     LocalSearch local_search_;
     int mu_;
@@ -274,10 +274,10 @@ class Memetic {
     Individual best_;
 };
 
-} // namespace
+}  // namespace
 
-SolveResult run_memetic(const Instance &instance, const SolveOptions &options) {
+SolveResult run_memetic(const Instance& instance, const SolveOptions& options) {
     return Memetic(instance, options).run();
 }
 
-} // namespace lookout::solver
+}  // namespace lookout::solver

@@ -17,7 +17,7 @@ using testing::random_forest;
 using testing::RandomForestSpec;
 
 // Cheapest flights through exactly `nodes`: every order, each cut optimally.
-double brute_round_km(const Instance &instance, std::vector<int> nodes) {
+double brute_round_km(const Instance& instance, std::vector<int> nodes) {
     if (nodes.empty()) return 0;
     std::sort(nodes.begin(), nodes.end());
     double best = 1e300;
@@ -28,7 +28,7 @@ double brute_round_km(const Instance &instance, std::vector<int> nodes) {
 }
 
 // Every assignment of the low points to rounds.
-double brute_force_km(const Instance &instance) {
+double brute_force_km(const Instance& instance) {
     const auto low = instance.low();
     const int rounds = instance.rounds();
     std::map<std::vector<int>, double> memo;
@@ -60,7 +60,7 @@ struct TinyCase {
     bool sortie_limit;
 };
 
-double farthest_from_base_km(const Forest &forest) {
+double farthest_from_base_km(const Forest& forest) {
     const Instance instance(forest);
     double far_km = 0;
     for (int i = 1; i < instance.node_count(); ++i)
@@ -75,9 +75,9 @@ Forest with_tight_sortie_limit(Forest forest) {
     return forest;
 }
 
-int sortie_count(const Plan &plan) {
+int sortie_count(const Plan& plan) {
     int count = 0;
-    for (const Round &round : plan.rounds)
+    for (const Round& round : plan.rounds)
         count += static_cast<int>(round.sorties.size());
     return count;
 }
@@ -85,7 +85,7 @@ int sortie_count(const Plan &plan) {
 class ExactVsBruteForce : public ::testing::TestWithParam<TinyCase> {};
 
 TEST_P(ExactVsBruteForce, FindsTheOptimum) {
-    const TinyCase &c = GetParam();
+    const TinyCase& c = GetParam();
     int extra_sorties = 0;
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
         RandomForestSpec spec;
@@ -158,7 +158,7 @@ TEST(Exact, RefusesOversizeForestsClearly) {
     try {
         require_exact_size(instance);
         FAIL() << "no exception";
-    } catch (const InfeasibleInstance &error) {
+    } catch (const InfeasibleInstance& error) {
         const std::string message = error.what();
         EXPECT_NE(message.find(std::to_string(kExactMaxPoints + 1) + " points"), std::string::npos)
             << message;
@@ -182,7 +182,7 @@ TEST(Exact, ReportsProgressOnce) {
     const Instance instance(random_forest(spec, 3));
     SolveOptions options;
     int calls = 0;
-    options.on_progress = [&](const Progress &progress) {
+    options.on_progress = [&](const Progress& progress) {
         ++calls;
         EXPECT_DOUBLE_EQ(progress.fraction, 1.0);
     };
@@ -190,5 +190,5 @@ TEST(Exact, ReportsProgressOnce) {
     EXPECT_EQ(calls, 1);
 }
 
-} // namespace
-} // namespace lookout::solver
+}  // namespace
+}  // namespace lookout::solver

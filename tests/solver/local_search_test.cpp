@@ -19,7 +19,7 @@ struct SearchCase {
     bool sortie_limit;
 };
 
-Forest make_forest(const SearchCase &c, std::uint64_t seed) {
+Forest make_forest(const SearchCase& c, std::uint64_t seed) {
     RandomForestSpec spec;
     spec.high = c.high;
     spec.low = c.low;
@@ -65,7 +65,7 @@ TEST(LocalSearch, ReachesATwoOptLocalOptimum) {
     spec.high = 8;
     spec.low = 24;
     const Instance instance(random_forest(spec, 11));
-    LocalSearch search(instance, instance.node_count()); // full neighbour lists
+    LocalSearch search(instance, instance.node_count());  // full neighbour lists
     Rng rng(3);
     RoundOrders orders = random_chromosome(instance, rng);
     search.run(orders, rng);
@@ -83,10 +83,10 @@ TEST(LocalSearch, UncrossesACrossedTour) {
     forest.rounds = 1;
     forest.points = {{"A", Level::high, {0, 1}}, {"B", Level::high, {1, 1}}, {"C", Level::high, {1, 0}}};
     const Instance instance(forest);
-    RoundOrders orders{{2, 1, 3}}; // base (1,1) (0,1) (1,0): two crossing legs
+    RoundOrders orders{{2, 1, 3}};  // base (1,1) (0,1) (1,0): two crossing legs
     LocalSearch search(instance, 3);
     Rng rng(1);
-    EXPECT_NEAR(search.run(orders, rng), 4.0, 1e-12); // the square's perimeter
+    EXPECT_NEAR(search.run(orders, rng), 4.0, 1e-12);  // the square's perimeter
 }
 
 // Each move's evaluate() is the change of the plain tour lengths its apply() makes.
@@ -96,13 +96,13 @@ TEST(Moves, EvaluateMatchesApply) {
     spec.low = 16;
     const Instance instance(random_forest(spec, 5));
     Rng rng(9);
-    auto total = [](const Tours &tours) {
+    auto total = [](const Tours& tours) {
         double km = 0;
         for (int r = 0; r < tours.rounds(); ++r)
             km += tours.tour_km(r);
         return km;
     };
-    auto check = [&](Tours &tours, const auto &move) {
+    auto check = [&](Tours& tours, const auto& move) {
         const double before = total(tours);
         const double delta = evaluate(tours, move);
         apply(tours, move);
@@ -162,5 +162,5 @@ TEST(Neighbours, NearestFirstWithoutSelf) {
     }
 }
 
-} // namespace
-} // namespace lookout::solver
+}  // namespace
+}  // namespace lookout::solver

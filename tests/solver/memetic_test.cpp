@@ -20,13 +20,13 @@ struct TinyCase {
     bool sortie_limit;
 };
 
-Forest make_forest(const TinyCase &c, std::uint64_t seed) {
+Forest make_forest(const TinyCase& c, std::uint64_t seed) {
     RandomForestSpec spec;
     spec.high = c.high;
     spec.low = c.low;
     spec.rounds = c.rounds;
     spec.crs = c.crs;
-    if (c.sortie_limit) spec.max_sortie_km = 3 * spec.side_km; // several sorties a round
+    if (c.sortie_limit) spec.max_sortie_km = 3 * spec.side_km;  // several sorties a round
     return random_forest(spec, seed);
 }
 
@@ -109,7 +109,7 @@ TEST(Memetic, StopTokenEndsTheRunWithTheBestSoFar) {
     SolveOptions options = memetic_options(1);
     options.generations = 100000;
     options.stop = source.get_token();
-    options.on_progress = [&](const Progress &progress) {
+    options.on_progress = [&](const Progress& progress) {
         if (progress.generation == 5) source.request_stop();
     };
     const SolveResult result = run_memetic(instance, options);
@@ -135,7 +135,7 @@ TEST(Memetic, ReportsProgressOncePerGeneration) {
     SolveOptions options = memetic_options(3);
     options.generations = 40;
     int calls = 0, last_generation = 0;
-    options.on_progress = [&](const Progress &progress) {
+    options.on_progress = [&](const Progress& progress) {
         ++calls;
         EXPECT_EQ(progress.generation, last_generation + 1);
         EXPECT_EQ(progress.generations, 40);
@@ -161,5 +161,5 @@ TEST(Memetic, HonoursTheTimeLimit) {
     EXPECT_TRUE(check_feasible(instance, result.plan).empty());
 }
 
-} // namespace
-} // namespace lookout::solver
+}  // namespace
+}  // namespace lookout::solver
