@@ -148,6 +148,16 @@ TEST(Memetic, ReportsProgressOncePerGeneration) {
     EXPECT_LE(result.generations_run, 40);
 }
 
+TEST(Memetic, HandlesForestsWithoutLowOrHighPoints) {
+    for (const TinyCase& c : {TinyCase{5, 0, 2, Crs::planar, false}, TinyCase{0, 0, 3, Crs::planar, false},
+                              TinyCase{1, 0, 1, Crs::wgs84, true}, TinyCase{0, 1, 3, Crs::planar, false}}) {
+        const Instance instance(make_forest(c, 1));
+        const SolveResult result = run_memetic(instance, memetic_options(1));
+        EXPECT_TRUE(check_feasible(instance, result.plan).empty());
+        EXPECT_NEAR(result.plan.total_km, run_exact(instance, SolveOptions{}).plan.total_km, 1e-9);
+    }
+}
+
 TEST(Memetic, HonoursTheTimeLimit) {
     const Instance instance(make_forest(TinyCase{20, 180, 2, Crs::planar, false}, 1));
     SolveOptions options = memetic_options(1);
