@@ -15,8 +15,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 using Mask = std::uint32_t;
 
 // Largest number of elementary steps the round-distribution DP may take with three or
-// more rounds: one stage costs 3^(low - 1), about 1.2e9 steps for 20 low points.
-constexpr double kMaxStageSteps = 1.5e9;
+// more rounds: one stage costs 3^(low - 1), 3.9e8 steps (about 1 s) for 19 low points;
+// 20 low points over 3 rounds took 2.5 s and are refused.
+constexpr double kMaxStageSteps = 6e8;
 
 double power3(int exponent) {
     double value = 1;

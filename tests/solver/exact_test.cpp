@@ -177,6 +177,17 @@ TEST(Exact, LowerLimitWithSortieLimit) {
     EXPECT_THROW(require_exact_size(instance), InfeasibleInstance);
 }
 
+TEST(Exact, RefusesTooManyLowPointsForManyRounds) {
+    RandomForestSpec spec;
+    spec.high = 0;
+    spec.low = kExactMaxPoints;
+    spec.rounds = 3;
+    const Instance instance(random_forest(spec, 1));
+    EXPECT_THROW(require_exact_size(instance), InfeasibleInstance);
+    spec.rounds = 2;
+    EXPECT_NO_THROW(require_exact_size(Instance(random_forest(spec, 1))));
+}
+
 TEST(Exact, ReportsProgressOnce) {
     RandomForestSpec spec;
     const Instance instance(random_forest(spec, 3));
