@@ -16,6 +16,11 @@ option(LOOKOUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 add_library(lookout_options INTERFACE)
 target_compile_features(lookout_options INTERFACE cxx_std_20)
 target_compile_options(lookout_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports std::string concatenation as overlapping memcpy at -O2 (GCC bug
+    # 105329, a false positive in libstdc++'s inlined code, not in ours).
+    target_compile_options(lookout_options INTERFACE -Wno-restrict)
+endif()
 if(LOOKOUT_WERROR)
     target_compile_options(lookout_options INTERFACE -Werror)
 endif()
