@@ -67,6 +67,11 @@ void App::configure_http() {
         if (request.has_header("Transfer-Encoding") &&
             contains_token(request.get_header_value("Transfer-Encoding"), "chunked"))
             throw LengthRequired("chunked request bodies are not accepted; send Content-Length");
+        // httplib reads a POST, PUT or PATCH body up to the end of the connection when
+        // neither length nor chunking is given; refuse with the reason instead.
+        if ((request.method == "POST" || request.method == "PUT" || request.method == "PATCH") &&
+            !request.has_header("Content-Length") && !request.has_header("Transfer-Encoding"))
+            throw LengthRequired("a " + request.method + " needs Content-Length, also for an empty body (curl: -d '')");
         if (request.has_header("Content-Encoding") &&
             !contains_token(request.get_header_value("Content-Encoding"), "identity"))
             throw UnsupportedMediaType("Content-Encoding '" + request.get_header_value("Content-Encoding") +

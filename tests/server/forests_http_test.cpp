@@ -188,6 +188,12 @@ TEST_F(ForestsHttp, RefusesCompressedAndChunkedBodiesBeforeReadingThem) {
     EXPECT_EQ(body_json(client_->Get("/v1/forests"))["items"].size(), 0u);
 }
 
+TEST_F(ForestsHttp, PostWithoutContentLengthIs411) {
+    const auto answer = raw_exchange(server_.port(), "POST /v1/plans/1/cancel HTTP/1.1\r\nHost: localhost\r\n\r\n");
+    EXPECT_EQ(raw_status(answer), 411) << answer;
+    EXPECT_NE(answer.find("Content-Length"), std::string::npos);
+}
+
 TEST_F(ForestsHttp, BodyTooLargeIs413WithoutReadingIt) {
     const auto answer = raw_exchange(server_.port(), raw_post("Content-Length: 9437184\r\n", "{"));
     EXPECT_EQ(raw_status(answer), 413) << answer;
