@@ -8,8 +8,10 @@ SCRATCH=$(mktemp -d)
 SERVER_PIDS=()
 
 cleanup() {
-    for pid in "${SERVER_PIDS[@]}"; do kill "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; done
+    local status=$?
+    for pid in "${SERVER_PIDS[@]}"; do kill "$pid" 2>/dev/null; wait "$pid" 2>/dev/null || true; done
     rm -rf "$SCRATCH"
+    exit "$status"
 }
 trap cleanup EXIT
 

@@ -41,6 +41,11 @@ run() {  # NAME PORT
     printf '%-8s %10s req/s   p50 %8s   p99 %8s   %s\n' "$1" "$rps" "$p50" "$p99" "${errors:-no errors}"
     echo "$rps" > "$SCRATCH/rps-$1"
 }
-run lookout "$LOOKOUT_PORT"
-run bare "$BARE_PORT"
-awk -v a="$(cat "$SCRATCH/rps-lookout")" -v b="$(cat "$SCRATCH/rps-bare")" 'BEGIN {printf "lookout / bare = %.1f %%\n", 100 * a / b}'
+# Alternating rounds, because other work on a shared machine moves both figures.
+ROUNDS=${ROUNDS:-2}
+for round in $(seq 1 "$ROUNDS"); do
+    run lookout "$LOOKOUT_PORT"
+    run bare "$BARE_PORT"
+    awk -v a="$(cat "$SCRATCH/rps-lookout")" -v b="$(cat "$SCRATCH/rps-bare")" \
+        'BEGIN {printf "round %d: lookout / bare = %.1f %%\n", '"$round"', 100 * a / b}'
+done
