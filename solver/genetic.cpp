@@ -35,8 +35,8 @@ struct Population {
         chromosomes.clear();
         km.clear();
     }
-    void add(const OrdersKm& fitness, Chromosome chromosome) {
-        km.push_back(fitness(chromosome));
+    void add(const Instance& instance, Chromosome chromosome) {
+        km.push_back(orders_km(instance, chromosome));
         chromosomes.push_back(std::move(chromosome));
     }
     std::size_t best() const {
@@ -47,7 +47,6 @@ struct Population {
 // One generation's NP offspring (Algorithm 1 lines 7-9): roulette parents, crossover,
 // mutation.
 void breed(const Instance& instance,
-           const OrdersKm& fitness,
            const Population& parents,
            const RouletteWheel& wheel,
            GeneticVariant variant,
@@ -81,7 +80,7 @@ void breed(const Instance& instance,
                                     ? adaptive_mutation_rate(generation, generations, rng)
                                     : kMutationChance;
             if (rng.chance(rate)) swap_mutation(instance, *child, rng);
-            offspring.add(fitness, std::move(*child));
+            offspring.add(instance, std::move(*child));
         }
     }
 }
@@ -135,11 +134,10 @@ SolveResult run_genetic(const Instance& instance, const SolveOptions& options, G
     population.chromosomes.reserve(static_cast<std::size_t>(population_size));
     offspring.chromosomes.reserve(static_cast<std::size_t>(population_size));
     // Fitness = total km (eq. 2), with the exact sortie split when limits can bind.
-    const OrdersKm fitness(instance);
     // Paper §3, Algorithm 1 lines 2-5: read as each individual drawing its own P vector
     // (READING.md item 2), because one P for the whole population would fix every low
     // point's round until crossover and mutation move it.
-    for (int i = 0; i < population_size; ++i) population.add(fitness, random_chromosome(instance, rng));
+    for (int i = 0; i < population_size; ++i) population.add(instance, random_chromosome(instance, rng));
 
     // Algorithm 1 line 13: the external archive of the best individual so far.
     std::size_t best_index = population.best();
@@ -156,7 +154,7 @@ SolveResult run_genetic(const Instance& instance, const SolveOptions& options, G
         if (deadline && Clock::now() >= *deadline) break;
 
         wheel.assign(population.km);
-        breed(instance, fitness, population, wheel, variant, generation, generations, rng, offspring);
+        breed(instance, population, wheel, variant, generation, generations, rng, offspring);
         select_survivors(population, offspring, order, next);
 
         best_index = population.best();

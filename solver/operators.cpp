@@ -151,25 +151,6 @@ Chromosome round_exchange_child(const Instance& instance,
 
 }  // namespace
 
-OrdersKm::OrdersKm(const Instance& instance) : instance_(instance) {
-    splits_ = instance.has_limits();
-}
-
-double OrdersKm::operator()(const RoundOrders& orders) const {
-    if (splits_) return orders_km(instance_, orders);
-    double km = 0;
-    for (const auto& order : orders) {
-        if (order.empty()) continue;
-        int previous = 0;
-        for (int node : order) {
-            km += instance_.km(previous, node);
-            previous = node;
-        }
-        km += instance_.km(previous, 0);
-    }
-    return km;
-}
-
 Chromosome random_chromosome(const Instance& instance, Rng& rng) {
     const int rounds = instance.rounds();
     Chromosome chromosome(static_cast<std::size_t>(rounds));

@@ -19,23 +19,6 @@ using Children = std::pair<Chromosome, Chromosome>;
 // random order in each round.
 Chromosome random_chromosome(const Instance& instance, Rng& rng);
 
-// orders_km(instance, orders), made cheap for search loops: a plain closed-tour sum when
-// the UAV limits can never cut a round (no max_sortie_km, and max_leg_km at least the
-// longest distance: by the triangle inequality one sortie per round is then the optimal
-// cut, as on the paper's forests with max_leg_km = 100), the exact split otherwise.
-// Keeps a reference to the instance.
-class OrdersKm {
-  public:
-    explicit OrdersKm(const Instance& instance);
-    double operator()(const RoundOrders& orders) const;
-    // True when rounds may need several sorties, so the exact split is computed.
-    bool splits() const { return splits_; }
-
-  private:
-    const Instance& instance_;
-    bool splits_ = true;
-};
-
 // Index drawn with probability proportional to 1 / km (roulette wheel, paper Sec. 3).
 // A km of zero (an empty forest) counts as the smallest positive km.
 std::size_t roulette_select(std::span<const double> km, Rng& rng);

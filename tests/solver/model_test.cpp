@@ -118,6 +118,31 @@ TEST(Plan, CheckFeasibleFindsEachKindOfBreak) {
     EXPECT_FALSE(check_feasible(instance, one_round).empty());
 }
 
+TEST(Instance, LimitsThatCannotBindAreNoLimits) {
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+        lookout::testing::RandomForestSpec spec;
+        spec.high = 3;
+        spec.low = 10;
+        EXPECT_FALSE(Instance(lookout::testing::random_forest(spec, seed)).has_limits());
+        spec.max_leg_km = 100;  // the side is 20 km: never binds
+        const Instance loose(lookout::testing::random_forest(spec, seed));
+        EXPECT_FALSE(loose.has_limits());
+        spec.max_leg_km.reset();
+        spec.max_sortie_km = 70;
+        EXPECT_TRUE(Instance(lookout::testing::random_forest(spec, seed)).has_limits());
+        // Without binding limits a round costs its one closed tour.
+        std::vector<int> order(static_cast<std::size_t>(loose.point_count()));
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i) + 1;
+        EXPECT_DOUBLE_EQ(split_km(loose, order), sortie_km(loose, order));
+    }
+    Forest line = line_forest();
+    line.points.pop_back();       // points 1, 2, 3 km out on a line
+    line.uav.max_leg_km = 3.0;    // the longest distance: allowed, so it never binds
+    EXPECT_FALSE(Instance(line).has_limits());
+    line.uav.max_leg_km = 2.5;    // L3 cannot be reached at all
+    EXPECT_THROW(Instance{line}, InfeasibleInstance);
+}
+
 TEST(Rng, SameSeedSameDrawsAndBounds) {
     Rng a(42), b(42);
     for (int i = 0; i < 1000; ++i) {

@@ -223,28 +223,6 @@ TEST(Operators, AdaptiveRateFollowsEquationNine) {
     EXPECT_NEAR(share(mid, 0.4 * std::exp2(std::exp(1.0 - 1000.0 / 501.0))), 0.9, 0.03);
 }
 
-TEST(Operators, OrdersKmMatchesTheExactSplit) {
-    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-        for (int variant = 0; variant < 4; ++variant) {
-            RandomForestSpec spec;
-            spec.high = 3;
-            spec.low = 10;
-            spec.crs = variant % 2 ? Crs::wgs84 : Crs::planar;
-            if (variant == 1) spec.max_leg_km = 100;      // never binds: the plain sum
-            if (variant == 2) spec.max_sortie_km = 70;    // binds: the split
-            if (variant == 3) spec.max_sortie_km = 70;    // binds: the split
-            const Instance instance(random_forest(spec, seed));
-            const OrdersKm fitness(instance);
-            EXPECT_EQ(fitness.splits(), variant >= 2);
-            Rng rng(seed);
-            for (int i = 0; i < 10; ++i) {
-                const Chromosome chromosome = random_chromosome(instance, rng);
-                EXPECT_NEAR(fitness(chromosome), orders_km(instance, chromosome), 1e-9);
-            }
-        }
-    }
-}
-
 TEST(Operators, SameSeedSameChildren) {
     const Instance instance = make_instance(4, 13, 2, 21);
     auto run = [&] {
