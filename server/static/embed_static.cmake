@@ -1,11 +1,12 @@
-# Regenerates server/static_assets.cpp from the dashboard files in server/static/:
-#   cmake -P server/static/embed_static.cmake
-# The generated file is committed, so `lookout serve` serves the dashboard without files
-# beside the binary and without a build step of its own; tests/server/view_static_test
-# fails when it is older than the files here.
+# Writes OUTPUT (a .cpp in the build tree) holding the dashboard files of server/static/,
+# so `lookout serve` serves the dashboard without files beside the binary. Run by the
+# build (server/CMakeLists.txt) whenever a file here changes:
+#   cmake -DOUTPUT=build/server/static_assets.cpp -P server/static/embed_static.cmake
 get_filename_component(static_dir "${CMAKE_CURRENT_LIST_DIR}" ABSOLUTE)
-get_filename_component(server_dir "${static_dir}" DIRECTORY)
-set(output "${server_dir}/static_assets.cpp")
+if(NOT OUTPUT)
+    message(FATAL_ERROR "usage: cmake -DOUTPUT=FILE.cpp -P embed_static.cmake")
+endif()
+set(output "${OUTPUT}")
 file(GLOB files RELATIVE "${static_dir}" "${static_dir}/*.html" "${static_dir}/*.js" "${static_dir}/*.css"
      "${static_dir}/*.svg")
 list(SORT files)
@@ -21,7 +22,6 @@ foreach(name IN LISTS files)
 endforeach()
 file(WRITE "${output}.tmp"
     "// Generated from server/static/ by server/static/embed_static.cmake; do not edit.\n"
-    "// Regenerate with: cmake -P server/static/embed_static.cmake\n"
     "#include \"server/static_assets.h\"\n\n"
     "namespace lookout::server {\n\n"
     "std::span<const StaticAsset> static_assets() {\n"

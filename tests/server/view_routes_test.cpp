@@ -60,7 +60,7 @@ TEST(ViewRoutes, DashboardAndItsFilesAreServed) {
     EXPECT_EQ(client->Post("/", "", "text/plain")->status, 405);
 }
 
-// The binary serves the copies in server/static_assets.cpp; they must match the files.
+// The binary serves the copies the build embedded (static_assets.cpp); they must match the files.
 TEST(ViewRoutes, EmbeddedDashboardMatchesServerStatic) {
     const auto dir = source_dir() / "server" / "static";
     std::set<std::string> on_disk;
@@ -73,9 +73,9 @@ TEST(ViewRoutes, EmbeddedDashboardMatchesServerStatic) {
     for (const auto& asset : server::static_assets()) {
         embedded.insert(std::string(asset.name));
         EXPECT_EQ(std::string(asset.body), read_text(dir / std::string(asset.name)))
-            << asset.name << " changed: run cmake -P server/static/embed_static.cmake";
+            << asset.name << " changed: rebuild to embed it again";
     }
-    EXPECT_EQ(embedded, on_disk) << "run cmake -P server/static/embed_static.cmake";
+    EXPECT_EQ(embedded, on_disk) << "rebuild to embed the dashboard again";
 }
 
 TEST(ViewRoutes, PicturesOfAPlanAndAForest) {
