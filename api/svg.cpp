@@ -4,15 +4,16 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <sstream>
+
+#include "solver/geometry.h"
 
 namespace lookout::api {
 namespace {
 
 using solver::Coord;
 
-constexpr double kEarthRadiusKm = 6371.0088;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kWidthPx = 800;
 constexpr double kMarginPx = 16;
 constexpr double kLegendRowPx = 22;
@@ -67,8 +68,8 @@ class Projection {
         if (forest.crs == solver::Crs::wgs84) {
             lon0_ = (lo_x + hi_x) / 2;
             lat0_ = (lo_y + hi_y) / 2;
-            ky_ = kEarthRadiusKm * kPi / 180;
-            kx_ = ky_ * std::cos(lat0_ * kPi / 180);
+            ky_ = solver::kEarthRadiusKm * std::numbers::pi / 180;
+            kx_ = ky_ * std::cos(lat0_ * std::numbers::pi / 180);
         }
         min_x_ = to_km_x(lo_x), max_x_ = to_km_x(hi_x);
         min_y_ = to_km_y(lo_y), max_y_ = to_km_y(hi_y);
