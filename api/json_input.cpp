@@ -5,6 +5,29 @@
 namespace lookout::api {
 namespace {
 
+// nlohmann quotes the token it last read, which may be anything the client sent
+// (invalid UTF-8, control bytes, megabytes of an unterminated string); the detail must
+// stay short printable ASCII.
+std::string printable(const std::string& text) {
+    static constexpr char kHex[] = "0123456789ABCDEF";
+    constexpr std::size_t kMaxLength = 240;
+    std::string out;
+    for (unsigned char c : text) {
+        if (out.size() >= kMaxLength) {
+            out += "...";
+            break;
+        }
+        if (c >= 0x20 && c < 0x7f) {
+            out += static_cast<char>(c);
+        } else {
+            out += "\\x";
+            out += kHex[c >> 4];
+            out += kHex[c & 15];
+        }
+    }
+    return out;
+}
+
 // Builds the DOM like nlohmann's own SAX-DOM parser, refusing what it would accept
 // silently: deep nesting (dump() would overflow the stack), duplicate keys (the last
 // would win) and non-finite numbers.
@@ -36,7 +59,7 @@ class StrictDomBuilder final : public nlohmann::json_sax<json> {
         // after the "[json.exception...]" prefix.
         std::string what = ex.what();
         if (auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
-        error_ = what;
+        error_ = printable(what);
         position_ = position;
         return false;
     }

@@ -17,6 +17,9 @@ class ApiKeys {
     // Keys from LOOKOUT_API_KEYS-style text: separated by commas, spaces or newlines.
     static ApiKeys parse_list(std::string_view text);
 
+    // Adds the other set's keys to this one.
+    void add(const ApiKeys& other) { keys_.insert(keys_.end(), other.keys_.begin(), other.keys_.end()); }
+
     bool enabled() const { return !keys_.empty(); }
     std::size_t size() const { return keys_.size(); }
     // True when `authorization` is "Bearer <one of the keys>". Every key is compared in

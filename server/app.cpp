@@ -12,8 +12,10 @@
 #include "server/build_info.h"
 #include "server/error_mapping.h"
 #include "server/errors.h"
+#include "server/http_server.h"
 #include "server/http_support.h"
 #include "server/job_queue.h"
+#include "server/request_guard.h"
 #include "server/routes.h"
 #include "server/thread_connections.h"
 #include "server/view_routes.h"
@@ -33,10 +35,20 @@ std::string lease_owner() {
     return "pid" + std::to_string(::getpid()) + "-" + std::to_string(entropy());
 }
 
-bool contains_token(const std::string& header, const char* token) {
-    std::string lower = header;
-    for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return lower.find(token) != std::string::npos;
+// The decoded path as one log line: control bytes (a %0A in the URL) escaped.
+std::string printable(const std::string& text) {
+    std::string out;
+    for (unsigned char c : text) {
+        if (c < 0x20 || c == 0x7f) {
+            static const char* hex = "0123456789abcdef";
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out;
 }
 
 }  // namespace
@@ -49,43 +61,32 @@ void App::configure_http() {
     auto& http = *http_;
     const auto threads = static_cast<std::size_t>(config_.http_threads);
     http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-    http.set_read_timeout(config_.read_timeout_s, 0);
-    http.set_write_timeout(config_.write_timeout_s, 0);
-    http.set_keep_alive_timeout(config_.keep_alive_timeout_s);
-    http.set_keep_alive_max_count(1000);
-    // httplib writes headers and body separately; with Nagle on, the body waits for the
-    // client's delayed ACK (about 40 ms per request on Linux loopback).
-    http.set_tcp_nodelay(true);
+    // Timeouts and keep-alive are HttpServer's (ConnectionLimits, set in start());
+    // httplib's own setters apply to its connection loop, which HttpServer replaces.
     http.set_payload_max_length(config_.max_body_bytes);
 
-    // Refuse bodies we will not read before httplib reads them: chunked bodies slip past
-    // the payload limit, compressed ones can expand without bound (issue 5).
-    const std::size_t max_body = config_.max_body_bytes;
-    http.set_pre_routing_handler([max_body](const httplib::Request& request, httplib::Response&) {
+    // The API key and the body's framing and size are checked on the headers, before
+    // httplib reads a body (issue 5: chunked bodies slip past the payload limit,
+    // compressed ones can expand without bound). A client that waits for
+    // "100 Continue" is refused before it sends the body at all.
+    auto guard = std::make_shared<const RequestGuard>(RequestGuard{config_.max_body_bytes, config_.api_keys});
+    http.set_expect_100_continue_handler([guard](const httplib::Request& request, httplib::Response& response) {
         request_started = Clock::now();
         request_timed = true;
-        if (request.has_header("Transfer-Encoding") &&
-            contains_token(request.get_header_value("Transfer-Encoding"), "chunked"))
-            throw LengthRequired("chunked request bodies are not accepted; send Content-Length");
-        // httplib reads a POST, PUT or PATCH body up to the end of the connection when
-        // neither length nor chunking is given; refuse with the reason instead.
-        if ((request.method == "POST" || request.method == "PUT" || request.method == "PATCH") &&
-            !request.has_header("Content-Length") && !request.has_header("Transfer-Encoding"))
-            throw LengthRequired("a " + request.method + " needs Content-Length, also for an empty body (curl: -d '')");
-        if (request.has_header("Content-Encoding") &&
-            !contains_token(request.get_header_value("Content-Encoding"), "identity"))
-            throw UnsupportedMediaType("Content-Encoding '" + request.get_header_value("Content-Encoding") +
-                                       "' is not accepted; send the body uncompressed");
-        if (request.get_header_value<std::uint64_t>("Content-Length") > max_body)
-            throw PayloadTooLarge("the request body is larger than " + std::to_string(max_body) + " bytes");
-        return httplib::Server::HandlerResponse::Unhandled;
+        return refuse_before_body(request, response, *guard) ? response.status : 100;
     });
-    install_error_mapping(http);
+    http.set_pre_routing_handler([guard](const httplib::Request& request, httplib::Response& response) {
+        if (!request_timed) request_started = Clock::now();
+        request_timed = true;
+        return refuse_before_body(request, response, *guard) ? httplib::Server::HandlerResponse::Handled
+                                                             : httplib::Server::HandlerResponse::Unhandled;
+    });
+    install_error_mapping(http, config_.max_body_bytes);
     http.set_logger([](const httplib::Request& request, const httplib::Response& response) {
         const double ms =
             request_timed ? std::chrono::duration<double, std::milli>(Clock::now() - request_started).count() : 0.0;
         request_timed = false;
-        spdlog::info("{} {} {} {:.1f}ms", request.method, request.path, response.status, ms);
+        spdlog::info("{} {} {} {:.1f}ms", request.method, printable(request.path), response.status, ms);
     });
     register_routes(http, *context_);
     register_view_routes(http, *context_, ViewOptions{config_.cors_origins});  // issue 4
@@ -100,6 +101,12 @@ void App::start() {
     // otherwise kill the process with SIGPIPE.
     std::signal(SIGPIPE, SIG_IGN);
     spdlog::info("lookout {} starting: {}", version(), describe(config_));
+    if (config_.api_keys.enabled())
+        spdlog::info("API keys: {}; every /v1 route but /v1/health needs 'Authorization: Bearer <key>'",
+                     config_.api_keys.size());
+    else
+        spdlog::warn("no API keys (--api-key-file, LOOKOUT_API_KEYS): the API is open to anyone who can reach {}",
+                     config_.host);
 
     {
         db::Connection connection(config_.db_path);
@@ -118,7 +125,12 @@ void App::start() {
                                                         std::chrono::milliseconds(config_.progress_interval_ms),
                                                         std::chrono::milliseconds(config_.lease_ms), lease_owner()});
     context_ = std::make_unique<RouteContext>(RouteContext{config_, *connections_, *queue_});
-    http_ = std::make_unique<httplib::Server>();
+    ConnectionLimits limits;
+    limits.header_timeout = std::chrono::seconds(config_.read_timeout_s);
+    limits.read_timeout = std::chrono::seconds(config_.read_timeout_s);
+    limits.write_timeout = std::chrono::seconds(config_.write_timeout_s);
+    limits.keep_alive_timeout = std::chrono::seconds(config_.keep_alive_timeout_s);
+    http_ = std::make_unique<HttpServer>(limits);
     configure_http();
 
     if (config_.port == 0) {

@@ -9,6 +9,7 @@
 
 #include "api/forest_json.h"
 #include "api/plan_json.h"
+#include "server/api_keys.h"
 
 namespace lookout::server {
 
@@ -17,19 +18,24 @@ struct Config {
     int port = 8080;              // 0: any free port (tests)
     std::string db_path = "lookout.db";
     int workers = 2;              // solver threads
-    int http_threads = 8;         // httplib's request pool
+    // httplib serves one connection per pool thread, for as long as the connection
+    // lasts; a generous pool plus short timeouts keeps slow clients from starving it.
+    int http_threads = 64;
     int max_queue = 1000;         // queued plans beyond which POST .../plans answers 503
     int retry_after_s = 2;        // Retry-After of 202 (poll interval) and 503 answers
     std::size_t max_body_bytes = 8 * 1024 * 1024;
-    int read_timeout_s = 10;
-    int write_timeout_s = 10;
-    int keep_alive_timeout_s = 5;
+    int read_timeout_s = 5;        // each read of a request (a stalled client is dropped)
+    int write_timeout_s = 5;       // each write of a response
+    int keep_alive_timeout_s = 2;  // an idle keep-alive connection is closed after this
     int progress_interval_ms = 1000;  // progress reaches the DB at most this often
     int lease_ms = 30000;             // a running job's lease, renewed with each progress write
     int max_attempts = 3;             // a job the process died on this many times fails
     int drain_seconds = 10;           // on SIGTERM, running jobs get this long to finish
     std::string log_level = "info";
     std::vector<std::string> cors_origins;  // web origins allowed to call the API ("*": any)
+    // Keys from --api-key-file / LOOKOUT_API_KEY_FILE and LOOKOUT_API_KEYS; empty: the
+    // API is open (a warning at startup).
+    ApiKeys api_keys;
     api::InputLimits input;
     api::PlanLimits plan;
 };
@@ -43,10 +49,13 @@ const char* serve_usage();
 
 // Config from `lookout serve` arguments, each option also read from the environment
 // (--port <- LOOKOUT_PORT, --db <- LOOKOUT_DB, ...); the command line wins over the
-// environment, which wins over the defaults. Throws UsageError naming the bad value.
+// environment, which wins over the defaults. API keys come from the file named by
+// --api-key-file plus the list in LOOKOUT_API_KEYS. Throws UsageError naming the bad
+// value (or the unreadable key file).
 Config parse_config(const std::vector<std::string>& args, const EnvLookup& env);
 
-// One line for the startup log.
+// One line for the startup log: every setting and limit, the number of API keys (never
+// the keys).
 std::string describe(const Config& config);
 
 }  // namespace lookout::server

@@ -38,6 +38,17 @@ MappedError plain(int status, std::string detail) {
     return {api::Problem{status, title_of(status), std::move(detail), {}}, {}};
 }
 
+// The last resort when building a problem failed (out of memory): a fixed 500.
+void send_fallback_problem(httplib::Response& response) noexcept {
+    try {
+        response.status = 500;
+        response.headers.clear();
+        response.set_content(R"({"type":"about:blank","title":"Internal Server Error","status":500})",
+                             api::kProblemContentType);
+    } catch (...) {
+    }
+}
+
 }  // namespace
 
 api::Problem problem_for_status(int status) {
@@ -80,12 +91,18 @@ MappedError map_exception(std::exception_ptr error, bool* internal) {
         MappedError mapped = plain(405, "this path takes " + e.allow());
         mapped.headers.emplace_back("Allow", e.allow());
         return mapped;
+    } catch (const Unauthorized& e) {
+        MappedError mapped = plain(401, e.what());
+        mapped.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"lookout\"");
+        return mapped;
     } catch (const UnsupportedMediaType& e) {
         return plain(415, e.what());
     } catch (const PayloadTooLarge& e) {
         return plain(413, e.what());
     } catch (const LengthRequired& e) {
         return plain(411, e.what());
+    } catch (const BadRequestHeader& e) {
+        return plain(400, e.what());
     } catch (const BadQueryParameter& e) {
         return plain(400, e.what());
     } catch (const QueueFull& e) {
@@ -103,35 +120,52 @@ MappedError map_exception(std::exception_ptr error, bool* internal) {
 void send_problem(httplib::Response& response, const MappedError& error) {
     response.status = error.problem.status;
     for (const auto& [name, value] : error.headers) response.set_header(name, value);
-    response.set_content(api::to_json(error.problem).dump(), api::kProblemContentType);
+    // A detail may quote the client's bytes (a header, a JSON token): replace what is
+    // not UTF-8 rather than let dump() throw.
+    response.set_content(api::to_json(error.problem).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                         api::kProblemContentType);
 }
 
-void install_error_mapping(httplib::Server& server) {
+void install_error_mapping(httplib::Server& server, std::size_t max_body_bytes) {
     server.set_exception_handler([](const httplib::Request& request, httplib::Response& response,
                                     std::exception_ptr error) {
-        bool internal = false;
-        const MappedError mapped = map_exception(error, &internal);
-        if (internal) {
-            std::string what = "unknown exception";
-            try {
-                std::rethrow_exception(error);
-            } catch (const std::exception& e) {
-                what = e.what();
-            } catch (...) {
+        // Nothing may escape: httplib would answer with the exception's text itself.
+        try {
+            bool internal = false;
+            const MappedError mapped = map_exception(error, &internal);
+            if (internal) {
+                std::string what = "unknown exception";
+                try {
+                    std::rethrow_exception(error);
+                } catch (const std::exception& e) {
+                    what = e.what();
+                } catch (...) {
+                }
+                spdlog::error("{} {}: internal error: {}", request.method, request.path, what);
             }
-            spdlog::error("{} {}: internal error: {}", request.method, request.path, what);
+            // A handler may have set headers before throwing; none of them belong here.
+            response.headers.clear();
+            send_problem(response, mapped);
+        } catch (...) {
+            send_fallback_problem(response);
         }
-        // A handler may have set headers before throwing; none of them belong here.
-        response.headers.clear();
-        send_problem(response, mapped);
     });
     // httplib's own errors (no route, unreadable request, body too large) and handlers
     // that set a status without a body.
-    server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& response) {
-        if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        send_problem(response, {problem_for_status(response.status), {}});
-        return httplib::Server::HandlerResponse::Handled;
-    }));
+    server.set_error_handler(
+        httplib::Server::HandlerWithResponse([max_body_bytes](const httplib::Request&, httplib::Response& response) {
+            // A body, or one being streamed (a refusal that closes the connection).
+            if (!response.body.empty() || response.content_provider_) return httplib::Server::HandlerResponse::Unhandled;
+            try {
+                api::Problem problem = problem_for_status(response.status);
+                if (response.status == 413 && max_body_bytes > 0)
+                    problem.detail = "the request body is larger than " + std::to_string(max_body_bytes) + " bytes";
+                send_problem(response, {problem, {}});
+            } catch (...) {
+                send_fallback_problem(response);
+            }
+            return httplib::Server::HandlerResponse::Handled;
+        }));
 }
 
 }  // namespace lookout::server

@@ -2,6 +2,7 @@
 // The one place that turns exceptions and error statuses into HTTP responses:
 // application/problem+json (RFC 9457) with the offending fields.
 
+#include <cstddef>
 #include <exception>
 #include <string>
 #include <utility>
@@ -33,8 +34,9 @@ api::Problem problem_for_status(int status);
 void send_problem(httplib::Response& response, const MappedError& error);
 
 // Installs the exception handler (map_exception, logging internal errors with spdlog
-// but never sending their text) and an error handler that gives every other >= 400
-// response without a body a problem+json body.
-void install_error_mapping(httplib::Server& server);
+// but never sending their text; nothing escapes it) and an error handler that gives
+// every other >= 400 response without a body a problem+json body (a 413 names
+// max_body_bytes when it is not 0).
+void install_error_mapping(httplib::Server& server, std::size_t max_body_bytes = 0);
 
 }  // namespace lookout::server

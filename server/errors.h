@@ -18,6 +18,13 @@ class MethodNotAllowed : public std::runtime_error {
     std::string allow_;
 };
 
+// API keys are configured and the request carries none of them (401 with
+// WWW-Authenticate: Bearer).
+class Unauthorized : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
 // The body's Content-Type (or Content-Encoding) is not one this route reads.
 class UnsupportedMediaType : public std::runtime_error {
   public:
@@ -32,6 +39,12 @@ class PayloadTooLarge : public std::runtime_error {
 
 // A body without Content-Length (chunked transfer), which we refuse before reading.
 class LengthRequired : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
+// A request header is malformed (Content-Length) or does not fit the method.
+class BadRequestHeader : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <memory>
 
 #include "db/sqlite.h"
 #include "server/errors.h"
@@ -71,12 +72,25 @@ void require_media_type(const httplib::Request& request, std::initializer_list<s
 }
 
 void send_json(httplib::Response& response, int status, const nlohmann::json& body, const char* content_type) {
-    send_text(response, status, body.dump(), content_type);
+    send_text(response, status, body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), content_type);
 }
 
 void send_text(httplib::Response& response, int status, std::string body, const char* content_type) {
     response.status = status;
     response.set_content(std::move(body), content_type);
+}
+
+void close_after_response(httplib::Response& response) {
+    auto body = std::make_shared<const std::string>(std::move(response.body));
+    response.body.clear();
+    const std::string type = response.get_header_value("Content-Type");
+    response.headers.erase("Content-Type");  // set_content_provider sets it again
+    response.set_header("Connection", "close");
+    response.set_content_provider(
+        body->size(), type, [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+            sink.write(body->data() + offset, length);
+            return false;  // "failed": httplib ends the keep-alive loop and closes
+        });
 }
 
 }  // namespace lookout::server

@@ -39,8 +39,17 @@ std::string media_type(const httplib::Request& request);
 // UnsupportedMediaType unless the body's media type is one of `accepted`.
 void require_media_type(const httplib::Request& request, std::initializer_list<std::string_view> accepted);
 
+// The body as JSON; text that is not valid UTF-8 (it can only come from a client) is
+// replaced by U+FFFD instead of making dump() throw.
 void send_json(httplib::Response& response, int status, const nlohmann::json& body,
                const char* content_type = "application/json");
 void send_text(httplib::Response& response, int status, std::string body, const char* content_type);
+
+// Makes httplib close the connection once the response is written: for answers given
+// before the request body was read, whose unread bytes must not be parsed as the next
+// request. httplib 0.11.4 ignores a "Connection: close" response header; it does close
+// when a content provider fails, so the body is handed to one that writes it all and
+// then reports failure. Call last, after the status, headers and body are set.
+void close_after_response(httplib::Response& response);
 
 }  // namespace lookout::server

@@ -78,7 +78,9 @@ JSON_TEST_SUITE = [  # n_ cases in the spirit of JSONTestSuite
 
 def main(binary):
     db = temp_db()
-    service = Service(binary, db).start()
+    # A long keep-alive timeout, so that a connection closed after a refusal was closed
+    # because of the refusal and not for being idle.
+    service = Service(binary, db, "--keep-alive-timeout", "30").start()
     good = load_forest("case1-s01")
     fid = service.json("POST", "/v1/forests", good, expect=201)["id"]
     plan = service.json("POST", f"/v1/forests/{fid}/plans", {"algorithm": "msga", "generations": 50}, expect=202)
@@ -148,6 +150,47 @@ def main(binary):
         ("huge content-length", "raw", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                                        b"Content-Length: 99999999999\r\nConnection: close\r\n\r\n{}"),
     ]
+    # The same refusals on a keep-alive connection: the server must answer once and close,
+    # instead of reading the refused body as the next request ("raw-close" cases).
+    big = json.dumps({"name": "big", "base": {"x": 0, "y": 0},
+                      "points": [{"name": f"P{i}", "level": "low", "x": i, "y": 0} for i in range(20000)]}).encode()
+    cases += [
+        ("chunked body, keep-alive", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\n"
+                                                  b"Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n"
+                                                  + chunked),
+        ("1 MB chunked body, keep-alive", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\n"
+                                                       b"Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n"
+                                                       + b"%x\r\n%s\r\n0\r\n\r\n" % (len(big), big)),
+        ("gzip body, keep-alive", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                               b"Content-Encoding: gzip\r\nContent-Length: %d\r\n\r\n" % len(gzip.compress(big))
+                                               + gzip.compress(big)),
+        ("huge content-length, keep-alive", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\n"
+                                                         b"Content-Type: application/json\r\nContent-Length: 99999999999\r\n\r\n"
+                                                         + body),
+        ("chunked next to content-length", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\n"
+                                                        b"Content-Type: application/json\r\nContent-Length: %d\r\n"
+                                                        b"Transfer-Encoding: chunked\r\n\r\n" % len(chunked) + chunked),
+        ("two content-lengths", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                             b"Content-Length: %d\r\nContent-Length: 2\r\n\r\n" % len(body) + body),
+        ("content-length not a number", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\n"
+                                                     b"Content-Type: application/json\r\nContent-Length: 12abc\r\n\r\n"
+                                                     + body),
+        ("GET with a body", "raw-close", b"GET /v1/forests HTTP/1.1\r\nHost: x\r\nContent-Length: %d\r\n\r\n" % len(body)
+                                         + body),
+        ("Expect 100-continue, too large", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\n"
+                                                        b"Content-Type: application/json\r\nContent-Length: 999999999\r\n"
+                                                        b"Expect: 100-continue\r\n\r\n"),
+        ("Content-Encoding not UTF-8", "raw-close", b"POST /v1/forests HTTP/1.1\r\nHost: x\r\n"
+                                                    b"Content-Type: application/json\r\nContent-Encoding: \xff\xfe\x01\r\n"
+                                                    b"Content-Length: %d\r\n\r\n" % len(body) + body),
+    ]
+    cases += [
+        ("Content-Type not UTF-8", "http", ("POST", "/v1/forests", json.dumps(good), {"Content-Type": "text/\xff"})),
+        ("invalid UTF-8 in a key", "http", ("POST", "/v1/forests", b'{"\xff": 1}', CT_JSON)),
+        ("invalid UTF-8 in a plan request", "http", ("POST", f"/v1/forests/{fid}/plans", b'{"algorithm": "\xc3\x28"}',
+                                                     CT_JSON)),
+        ("unterminated huge string", "http", ("POST", "/v1/forests", '{"name": "' + "x" * 1000000, CT_JSON)),
+    ]
 
     failures = 0
     for i, (label, kind, args) in enumerate(cases):
@@ -159,8 +202,11 @@ def main(binary):
                 status, headers_out, data = service.request(method, path, payload, headers)
                 content_type = headers_out.get("Content-Type", headers_out.get("content-type", ""))
             else:
-                status, headers_out, data = service.raw(args)
+                status, headers_out, data, closed = service.raw_exchange(args)
                 content_type = headers_out.get("content-type", "")
+                if kind == "raw-close" and (not closed or "x-test-extra-bytes" in headers_out):
+                    content_type = f"(connection left open: closed {closed}, extra bytes " \
+                                   f"{headers_out.get('x-test-extra-bytes', 0)}) " + content_type
         except Exception as e:  # the server closed the connection or hung
             status, content_type, data = 0, "", repr(e).encode()
         problem_ok = content_type.startswith("application/problem+json")

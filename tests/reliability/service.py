@@ -76,17 +76,34 @@ class Service:
         return json.loads(data) if data else None
 
     def raw(self, payload, timeout=10):
-        """Sends bytes as they are; returns (status, headers, body) of the answer."""
+        """Sends bytes as they are; returns (status, headers, body) of the first answer."""
+        status, headers, body, _ = self.raw_exchange(payload, timeout)
+        return status, headers, body
+
+    def raw_exchange(self, payload, timeout=10):
+        """Sends bytes as they are and reads until the server closes the connection (or
+        `timeout`). Returns (status, headers, body, closed): the first answer, and
+        whether the server closed the connection by itself.
+
+        No shutdown(SHUT_WR) after sending: httplib 0.11.4 checks that the peer is still
+        there before each write (a MSG_PEEK read), so a half-closed client gets no answer
+        at all, to any request; HTTP clients do not half-close."""
+        closed = False
         with socket.create_connection(("127.0.0.1", self.port), timeout=timeout) as s:
-            s.sendall(payload)
-            s.shutdown(socket.SHUT_WR)
+            try:
+                s.sendall(payload)
+            except (BrokenPipeError, ConnectionResetError):
+                pass  # refused before the body was read; the answer may still be there
             chunks = []
             try:
                 while True:
                     chunk = s.recv(65536)
                     if not chunk:
+                        closed = True
                         break
                     chunks.append(chunk)
+            except ConnectionResetError:
+                closed = True
             except socket.timeout:
                 pass
         data = b"".join(chunks)
@@ -98,7 +115,12 @@ class Service:
             if ":" in line:
                 k, v = line.split(":", 1)
                 headers[k.strip().lower()] = v.strip()
-        return status, headers, body
+        if "content-length" in headers and headers["content-length"].isdigit():
+            length = int(headers["content-length"])
+            body, rest = body[:length], body[length:]
+            if rest:  # a second answer: the server read the refused body as a request
+                headers["x-test-extra-bytes"] = str(len(rest))
+        return status, headers, body, closed
 
 
 def load_forest(name):
