@@ -25,6 +25,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Connections the kernel may hold for accept(); httplib's own 5 makes a burst of
+// connects wait for SYN retransmissions.
+constexpr int kListenBacklog = 1024;
+
 // When the request on this thread reached routing; httplib serves a request on one
 // thread from routing to logging, so a thread-local is enough to time it.
 thread_local Clock::time_point request_started;
@@ -141,6 +145,8 @@ void App::start() {
             throw std::runtime_error("cannot bind " + config_.host + ":" + std::to_string(config_.port));
         port_ = config_.port;
     }
+    if (!http_->set_listen_backlog(kListenBacklog))
+        spdlog::warn("cannot raise the listen backlog to {}; connection bursts may wait", kListenBacklog);
     queue_->start();
 
     std::promise<void> done;

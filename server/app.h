@@ -10,12 +10,9 @@
 
 #include "server/config.h"
 
-namespace httplib {
-class Server;
-}  // namespace httplib
-
 namespace lookout::server {
 
+class HttpServer;
 class JobQueue;
 class ThreadConnections;
 struct RouteContext;
@@ -50,7 +47,7 @@ class App {
     std::unique_ptr<ThreadConnections> connections_;
     std::unique_ptr<JobQueue> queue_;
     std::unique_ptr<RouteContext> context_;
-    std::unique_ptr<httplib::Server> http_;
+    std::unique_ptr<HttpServer> http_;
     std::thread listener_;
     std::shared_future<void> listening_done_;
     std::mutex stop_mutex_;

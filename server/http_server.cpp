@@ -136,6 +136,11 @@ class ConnectionStream final : public httplib::Stream {
 
 }  // namespace
 
+bool HttpServer::set_listen_backlog(int backlog) {
+    const socket_t sock = svr_sock_;
+    return sock != INVALID_SOCKET && ::listen(sock, backlog) == 0;
+}
+
 bool HttpServer::process_and_close_socket(socket_t sock) {
     // httplib writes headers and body separately; with Nagle on, the body waits for the
     // client's delayed ACK (about 40 ms per request on Linux loopback).

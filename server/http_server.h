@@ -10,7 +10,9 @@
 //    after the answer and the rest of the body is read and dropped for a bounded time
 //    ("lingering close", as Apache and nginx do);
 //  - half-closed clients: it checks the peer with a MSG_PEEK read before each write and
-//    answers nobody who has shut down its sending side.
+//    answers nobody who has shut down its sending side;
+//  - bursts of connections: it listens with a backlog of 5, so the 6th simultaneous
+//    connect waits for a SYN retransmission (1 s, then 3 s, ...).
 
 // Eigen before httplib.h (see server/http_support.h).
 #include <Eigen/Core>
@@ -34,6 +36,11 @@ struct ConnectionLimits {
 class HttpServer : public httplib::Server {
   public:
     explicit HttpServer(ConnectionLimits limits) : limits_(limits) {}
+
+    // After bind_to_port / bind_to_any_port: listen again with this backlog (Linux takes
+    // the new value on a listening socket; the kernel caps it at net.core.somaxconn).
+    // False when the socket is not bound or listen fails.
+    bool set_listen_backlog(int backlog);
 
   private:
     bool process_and_close_socket(socket_t sock) override;
