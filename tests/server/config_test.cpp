@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
 
 #include "server/cli_args.h"
+#include "tests/support/temp_dir.h"
 
 namespace lookout::server {
 namespace {
@@ -48,6 +50,44 @@ TEST(Config, BadValuesAreUsageErrors) {
     EXPECT_THROW(parse_config({"stray"}, env_of({})), UsageError);
     EXPECT_THROW(parse_config({}, env_of({{"LOOKOUT_PORT", "eighty"}})), UsageError);
     EXPECT_THROW(parse_config({"--log-level", "loud"}, env_of({})), UsageError);
+}
+
+TEST(Config, LimitsAndTimeoutsFromFlagsAndEnvironment) {
+    const Config config = parse_config({"--max-rounds", "6", "--max-population", "300", "--max-json-depth", "16",
+                                        "--keep-alive-timeout", "7", "--http-threads", "128"},
+                                       env_of({{"LOOKOUT_READ_TIMEOUT", "9"}, {"LOOKOUT_MAX_POINTS", "100"}}));
+    EXPECT_EQ(config.input.max_rounds, 6);
+    EXPECT_EQ(config.plan.max_population, 300);
+    EXPECT_EQ(config.input.json.max_depth, 16u);
+    EXPECT_EQ(config.plan.json.max_depth, 16u);
+    EXPECT_EQ(config.keep_alive_timeout_s, 7);
+    EXPECT_EQ(config.http_threads, 128);
+    EXPECT_EQ(config.read_timeout_s, 9);
+    EXPECT_EQ(config.input.max_points, 100u);
+    const std::string line = describe(config);
+    for (const char* part : {"max_rounds=6", "max_population=300", "max_json_depth=16", "keep_alive_timeout_s=7",
+                             "read_timeout_s=9", "max_points=100", "http_threads=128", "api_keys=0"})
+        EXPECT_NE(line.find(part), std::string::npos) << part << " not in: " << line;
+    EXPECT_THROW(parse_config({"--max-json-depth", "100000"}, env_of({})), UsageError);
+}
+
+TEST(Config, ApiKeysFromAFileAndTheEnvironmentNeverLogged) {
+    testing::TempDir dir;
+    const std::string file = dir.file("keys");
+    std::ofstream(file) << "# field crews\nkey-from-file\n";
+    const Config config =
+        parse_config({"--api-key-file", file}, env_of({{"LOOKOUT_API_KEYS", "key-a, key-b"}}));
+    EXPECT_EQ(config.api_keys.size(), 3u);
+    EXPECT_TRUE(config.api_keys.accepts("Bearer key-from-file"));
+    EXPECT_TRUE(config.api_keys.accepts("Bearer key-b"));
+    const std::string line = describe(config);
+    EXPECT_NE(line.find("api_keys=3"), std::string::npos) << line;
+    EXPECT_EQ(line.find("key-"), std::string::npos) << line;
+    EXPECT_FALSE(parse_config({}, env_of({})).api_keys.enabled());
+    EXPECT_THROW(parse_config({"--api-key-file", dir.file("missing")}, env_of({})), UsageError);
+    EXPECT_THROW(parse_config({}, env_of({{"LOOKOUT_API_KEYS", " , "}})), UsageError);
+    std::ofstream(dir.file("empty")) << "# nobody\n";
+    EXPECT_THROW(parse_config({"--api-key-file", dir.file("empty")}, env_of({})), UsageError);
 }
 
 }  // namespace
