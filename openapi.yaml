@@ -19,10 +19,28 @@ info:
 
     Errors are application/problem+json (RFC 9457) with an `errors` list of
     `{pointer, detail}` naming the offending fields by JSON pointer.
+
+    Authentication is optional per deployment: with API keys configured, every /v1 route
+    but /v1/health needs `Authorization: Bearer <key>` (see `security`).
+
+    Limits (all configurable, defaults shown): bodies up to 8 MiB (413), sent with
+    Content-Length (a chunked body is 411) and uncompressed (a Content-Encoding is 415),
+    both refused before the body is read; JSON nested at most 32 deep, without NUL
+    bytes, invalid UTF-8, duplicate keys, NaN/Infinity or out-of-range numbers, and
+    without unknown fields (400, naming them); at most 5000 points and 24 rounds per
+    forest, population 1000, generations 100000 and time_limit_s 600 per plan (422);
+    1000 queued plans (503 with Retry-After).
   license:
     name: Proprietary
 servers:
   - url: http://127.0.0.1:8080
+# With API keys configured (--api-key-file FILE, one key per line, or LOOKOUT_API_KEYS)
+# every /v1 route but /v1/health needs `Authorization: Bearer <key>` (401 otherwise);
+# without keys the server is open (the empty requirement). /v1/health, /openapi.yaml,
+# the dashboard (/ and /static/...) and CORS preflights (OPTIONS) are always open.
+security:
+  - bearerAuth: []
+  - {}
 tags:
   - name: service
   - name: forests
@@ -36,6 +54,7 @@ paths:
       tags: [service]
       operationId: getHealth
       summary: Liveness, version, queue depth and workers
+      security: []  # open also when the server has API keys
       responses:
         "200":
           description: The service is up.
@@ -52,6 +71,7 @@ paths:
       tags: [service]
       operationId: getOpenApi
       summary: This document
+      security: []  # open also when the server has API keys
       responses:
         "200":
           description: The OpenAPI 3.1 contract, compiled into the binary.
@@ -77,6 +97,7 @@ paths:
                 page:
                   value: {"items": [{"id": 1, "name": "case3-s01", "crs": "planar", "rounds": 2, "point_count": 60, "created_at": "2024-06-01T05:00:00.000Z", "updated_at": "2024-06-01T05:00:00.000Z", "links": {"self": "/v1/forests/1"}}], "next_cursor": null}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
     post:
       tags: [forests]
       operationId: createForest
@@ -117,6 +138,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Forest"}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/PayloadTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
@@ -135,6 +157,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Forest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
     patch:
       tags: [forests]
@@ -162,6 +185,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Forest"}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
@@ -171,6 +195,7 @@ paths:
       summary: Delete a forest, its points and its finished plans
       responses:
         "204": {description: Deleted.}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: A plan of this forest is queued or running; cancel it first.
@@ -195,6 +220,7 @@ paths:
                 required: [items]
                 properties:
                   items: {type: array, items: {$ref: "#/components/schemas/Point"}}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
     post:
       tags: [points]
@@ -218,6 +244,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Point"}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The forest already has a point of this name.
@@ -241,6 +268,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Point"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
     patch:
       tags: [points]
@@ -263,6 +291,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Point"}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: Another point of the forest has this name.
@@ -277,6 +306,7 @@ paths:
       summary: Remove a point
       responses:
         "204": {description: Deleted.}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
 
   /v1/forests/{id}/geojson:
@@ -296,6 +326,7 @@ paths:
           content:
             application/geo+json:
               schema: {$ref: "#/components/schemas/FeatureCollection"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
 
   /v1/forests/{id}/plans:
@@ -316,6 +347,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/PlanPage"}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
     post:
       tags: [plans]
@@ -366,6 +398,7 @@ paths:
                 queued:
                   value: {"id": 12, "forest_id": 1, "status": "queued", "algorithm": "msga", "seed": 7, "options": {"population": 20, "generations": 200, "time_limit_s": null}, "progress": {"generation": 0, "generations": 200, "best_km": null, "percent": 0}, "created_at": "2024-06-01T05:00:00.000Z", "started_at": null, "finished_at": null, "error": null, "partial": false, "cancel_requested": false, "attempts": 0, "links": {"self": "/v1/plans/12", "forest": "/v1/forests/1", "geojson": "/v1/plans/12/geojson", "convergence": "/v1/plans/12/convergence"}, "result": null}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The Idempotency-Key was used for a different request.
@@ -396,6 +429,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/PlanPage"}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
 
   /v1/plans/{pid}:
     parameters:
@@ -416,6 +450,7 @@ paths:
               examples:
                 succeeded:
                   value: {"id": 12, "forest_id": 1, "status": "succeeded", "algorithm": "memetic", "seed": 1, "options": {"population": null, "generations": 50, "time_limit_s": null}, "progress": {"generation": 50, "generations": 50, "best_km": 468.08, "percent": 100}, "created_at": "2024-06-01T05:00:00.000Z", "started_at": "2024-06-01T05:00:00.010Z", "finished_at": "2024-06-01T05:00:00.410Z", "error": null, "partial": false, "cancel_requested": false, "attempts": 1, "links": {"self": "/v1/plans/12", "forest": "/v1/forests/1", "geojson": "/v1/plans/12/geojson", "convergence": "/v1/plans/12/convergence"}, "result": {"total_km": 118.31, "rounds": [{"round": 1, "distance_km": 67.41, "sorties": [["H1", "L3", "H2"]], "sortie_km": [67.41]}, {"round": 2, "distance_km": 50.9, "sorties": [["H2", "L1", "H1"]], "sortie_km": [50.9]}]}}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
     delete:
       tags: [plans]
@@ -438,6 +473,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Plan"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The plan has already finished.
@@ -463,6 +499,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Plan"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The plan has already finished.
@@ -498,6 +535,7 @@ paths:
                 planar:
                   value: {"type": "FeatureCollection", "name": "ridge", "total_km": 20.1, "crs": "planar-km", "plan_id": 12, "features": [{"type": "Feature", "geometry": {"type": "LineString", "coordinates": [[0, 0], [3.2, 7.7], [0, 0]]}, "properties": {"round": 1, "sortie": 1, "distance_km": 16.68, "stops": 1}}, {"type": "Feature", "geometry": {"type": "Point", "coordinates": [0, 0]}, "properties": {"role": "base"}}, {"type": "Feature", "geometry": {"type": "Point", "coordinates": [3.2, 7.7]}, "properties": {"role": "stop", "name": "L1", "level": "low", "round": 1, "sortie": 1, "order": 1}}]}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The plan has no result yet.
@@ -521,6 +559,7 @@ paths:
               examples:
                 history:
                   value: {"plan_id": 12, "status": "succeeded", "generations": 4, "best_km": [131.2, 125.9, 121.4, 118.31]}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
 
   # Views (issue 4): the dashboard, pictures, mission files and KML. Registered by
@@ -530,6 +569,7 @@ paths:
       tags: [views]
       operationId: getDashboard
       summary: The web dashboard
+      security: []  # open also when the server has API keys
       responses:
         "200":
           description: The dashboard page.
@@ -547,6 +587,7 @@ paths:
       tags: [views]
       operationId: getStaticFile
       summary: A file of the dashboard (script, style sheet, icon)
+      security: []  # open also when the server has API keys
       responses:
         "200":
           description: The file.
@@ -568,6 +609,7 @@ paths:
           content:
             image/svg+xml:
               schema: {type: string}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
 
   /v1/plans/{pid}/route.svg:
@@ -583,6 +625,7 @@ paths:
           content:
             image/svg+xml:
               schema: {type: string}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The plan has no route yet.
@@ -603,6 +646,7 @@ paths:
           content:
             image/svg+xml:
               schema: {type: string}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
 
   /v1/plans/{pid}/route.kml:
@@ -620,6 +664,7 @@ paths:
             application/vnd.google-earth.kml+xml:
               schema: {type: string}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The plan has no route yet.
@@ -644,6 +689,7 @@ paths:
             application/vnd.qgroundcontrol.plan+json:
               schema: {type: object}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The plan has no route yet.
@@ -669,6 +715,7 @@ paths:
             text/plain:
               schema: {type: string}
         "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409":
           description: The plan has no route yet.
@@ -678,6 +725,13 @@ paths:
         "422": {$ref: "#/components/responses/Unprocessable"}
 
 components:
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: |
+        One of the server's API keys (--api-key-file, LOOKOUT_API_KEYS), compared in
+        constant time. Needed by every /v1 route but /v1/health when the server has keys.
   parameters:
     ForestId:
       name: id
@@ -760,8 +814,20 @@ components:
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
+    Unauthorized:
+      description: The server has API keys and the request carries none of them.
+      headers:
+        WWW-Authenticate:
+          schema: {type: string}
+          example: Bearer realm="lookout"
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+          examples:
+            missing:
+              value: {"type": "about:blank", "title": "Unauthorized", "status": 401, "detail": "this server needs an API key: send 'Authorization: Bearer <key>'"}
     LengthRequired:
-      description: A chunked body; send Content-Length.
+      description: A chunked (Transfer-Encoding) body, or a POST/PUT/PATCH without Content-Length; send Content-Length.
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}

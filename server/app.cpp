@@ -1,6 +1,8 @@
 #include "server/app.h"
 
 #include <spdlog/spdlog.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -59,7 +61,16 @@ std::string printable(const std::string& text) {
 
 App::App(Config config) : config_(std::move(config)) {}
 
-App::~App() { stop(); }
+App::~App() {
+    stop();
+    release_lock();  // start() threw after taking it
+}
+
+void App::release_lock() {
+    if (lock_fd_ < 0) return;
+    ::close(lock_fd_);  // closing the descriptor releases the flock
+    lock_fd_ = -1;
+}
 
 void App::configure_http() {
     auto& http = *http_;
@@ -111,6 +122,15 @@ void App::start() {
     else
         spdlog::warn("no API keys (--api-key-file, LOOKOUT_API_KEYS): the API is open to anyone who can reach {}",
                      config_.host);
+
+    // One serving process per database: the re-queue below takes every running row for
+    // an orphan of a dead process, which is only true when no other process serves it.
+    // The kernel drops the lock when the process dies, kill -9 included.
+    const std::string lock_path = config_.db_path + ".lock";
+    lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    if (lock_fd_ < 0) throw std::runtime_error("cannot open " + lock_path);
+    if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+        throw std::runtime_error("another lookout serve is using " + config_.db_path + " (" + lock_path + " is locked)");
 
     {
         db::Connection connection(config_.db_path);
@@ -170,6 +190,7 @@ void App::stop(std::chrono::milliseconds grace) {
     if (http_) http_->stop();
     if (listener_.joinable()) listener_.join();
     if (queue_) queue_->stop(grace);
+    release_lock();
     spdlog::info("stopped");
 }
 

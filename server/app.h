@@ -25,10 +25,11 @@ class App {
     App(const App&) = delete;
     App& operator=(const App&) = delete;
 
-    // Migrates the database, re-queues jobs a dead process left running, starts the
-    // workers, binds (port 0: any free port) and listens on a thread of its own.
-    // Returns once requests are being served. Throws when the database cannot be
-    // opened or the port cannot be bound.
+    // Locks the database for this process (<db>.lock, flock), migrates it, re-queues
+    // jobs a dead process left running, starts the workers, binds (port 0: any free
+    // port) and listens on a thread of its own. Returns once requests are being served.
+    // Throws when another process serves the database, the database cannot be opened
+    // or the port cannot be bound.
     void start();
     // Stops accepting requests, then stops the workers: running jobs get up to `grace`
     // to finish, the rest go back to queued. Idempotent; any thread but a handler's.
@@ -42,6 +43,7 @@ class App {
 
   private:
     void configure_http();
+    void release_lock();
 
     Config config_;
     std::unique_ptr<ThreadConnections> connections_;
@@ -54,6 +56,7 @@ class App {
     bool started_ = false;
     bool stopped_ = false;
     int port_ = 0;
+    int lock_fd_ = -1;
 };
 
 }  // namespace lookout::server

@@ -38,6 +38,31 @@ def status_counts(service, ids):
     return counts
 
 
+def crash_loop(binary, forest, max_attempts=3):
+    """A plan that the process dies on every time: after max_attempts starts it must end
+    failed, with the reason, instead of crashing the server for ever."""
+    db = temp_db()
+    service = Service(binary, db, "--max-attempts", str(max_attempts)).start()
+    fid = service.json("POST", "/v1/forests", forest, expect=201)["id"]
+    pid = service.json("POST", f"/v1/forests/{fid}/plans",
+                       {"algorithm": "msga", "generations": 100000, "time_limit_s": 60}, expect=202)["id"]
+    for _ in range(max_attempts):
+        deadline = time.time() + 30
+        while service.json("GET", f"/v1/plans/{pid}", expect=200)["status"] != "running":
+            if time.time() > deadline:
+                raise AssertionError(f"plan {pid} never started")
+            time.sleep(0.02)
+        service.kill9()
+        service.start()
+    plan = service.json("GET", f"/v1/plans/{pid}", expect=200)
+    service.terminate()
+    service.proc.wait(timeout=30)
+    print(f"crash loop: after {max_attempts} kills mid-plan: status {plan['status']}, attempts {plan['attempts']}, "
+          f"error {plan['error']!r}; integrity_check: {integrity(db)}")
+    return (plan["status"] == "failed" and plan["attempts"] == max_attempts and
+            str(max_attempts) in (plan["error"] or "") and integrity(db) == "ok")
+
+
 def main(binary):
     forest = load_forest("case2-s01")
 
@@ -94,8 +119,9 @@ def main(binary):
     print(f"integrity_check: {check}")
     identical = sum(1 for seed, r in got.items() if reference.get(seed) == r)
     print(f"results identical to the clean run: {identical}/{PLANS}")
+    looped = crash_loop(binary, forest)
     ok = (statuses == ["succeeded"] and len(got) == PLANS and identical == PLANS and
-          len(listed) == PLANS and counts["plans"] == PLANS and check == "ok")
+          len(listed) == PLANS and counts["plans"] == PLANS and check == "ok" and looped)
     print("crash test:", "1 passed, 0 failed" if ok else "0 passed, 1 failed")
     return 0 if ok else 1
 
