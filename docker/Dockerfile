@@ -1,11 +1,16 @@
 # Lookout in a container: Debian 12, built from source in one stage, run as a non-root
 # user in a slim second stage. Both stages install from scripts/debian-packages.txt, the
-# list scripts/run and scripts/test use.
+# list scripts/run and scripts/test use ("build" lines here, "runtime" lines there).
 #
 #   docker build -f docker/Dockerfile -t lookout .
-#   docker run -p 8080:8080 -v lookout-data:/data lookout
+#   docker run -p 8080:8080 -v lookout-data:/data -e LOOKOUT_API_KEYS=change-me lookout
 #
-# Not built in our CI: the development machines have no Docker engine (see README).
+# Not built or run on the development machines (they have no Docker engine); what was
+# checked there: the runtime lines cover every library `ldd lookout` lists (see
+# scripts/debian-packages.txt), and the binary runs with the environment set below.
+#
+# The build context's .dockerignore keeps the host's build*/ trees, databases,
+# node_modules and .git out of the image.
 
 FROM debian:12-slim AS build
 WORKDIR /src
@@ -15,8 +20,10 @@ RUN apt-get update \
       $(awk '$1 == "build" {print $2}' scripts/debian-packages.txt) \
  && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DLOOKOUT_BUILD_TESTS=OFF -DLOOKOUT_BUILD_BENCH=OFF \
- && cmake --build build -j "$(nproc)" --target lookout
+# Out of the source tree, so a stray host build directory can never be reused.
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DLOOKOUT_BUILD_TESTS=OFF -DLOOKOUT_BUILD_BENCH=OFF \
+ && cmake --build /build -j "$(nproc)" --target lookout \
+ && /build/lookout --help >/dev/null
 
 FROM debian:12-slim
 COPY scripts/debian-packages.txt /tmp/debian-packages.txt
@@ -24,13 +31,22 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       $(awk '$1 == "runtime" {print $2}' /tmp/debian-packages.txt) \
  && rm -rf /var/lib/apt/lists/* /tmp/debian-packages.txt \
- && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin lookout \
- && mkdir -p /data && chown lookout:lookout /data
-COPY --from=build /src/build/lookout /usr/local/bin/lookout
-USER lookout
+ && groupadd --system --gid 10001 lookout \
+ && useradd --system --uid 10001 --gid 10001 --home-dir /data --no-create-home --shell /usr/sbin/nologin lookout \
+ && mkdir -p /data && chown 10001:10001 /data
+COPY --from=build /build/lookout /usr/local/bin/lookout
+# Numeric, so that runtimes checking "runAsNonRoot" can tell without /etc/passwd.
+USER 10001:10001
+WORKDIR /data
+# The database (lookout.db, its -wal/-shm files and lookout.db.lock) lives here.
 VOLUME ["/data"]
 EXPOSE 8080
-ENV LOOKOUT_HOST=0.0.0.0 LOOKOUT_PORT=8080 LOOKOUT_DB=/data/lookout.db
+# All interfaces inside the container. Without API keys (LOOKOUT_API_KEYS, or
+# LOOKOUT_API_KEY_FILE naming a mounted file) the API is open and says so in the log.
+# The drain (8 s) ends before `docker stop`'s default 10 s SIGKILL; plans still running
+# then go back to the queue and run again at the next start.
+ENV LOOKOUT_HOST=0.0.0.0 LOOKOUT_PORT=8080 LOOKOUT_DB=/data/lookout.db LOOKOUT_DRAIN_SECONDS=8
+# /v1/health needs no key, also when keys are configured.
 HEALTHCHECK --interval=30s --timeout=3s --start-period=10s --retries=3 \
   CMD curl -fsS http://127.0.0.1:8080/v1/health || exit 1
 STOPSIGNAL SIGTERM
