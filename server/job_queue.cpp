@@ -187,6 +187,14 @@ void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& 
         } catch (const std::exception& nested) {
             spdlog::error("plan {}: failure not stored: {}", id, nested.what());
         }
+    } catch (...) {
+        // Not a std::exception: nothing to say about it but that it happened.
+        spdlog::error("plan {} failed after {:.2f} s: unknown exception", id, seconds());
+        try {
+            store.fail(job.id, "internal error while solving; see the server log");
+        } catch (...) {
+            spdlog::error("plan {}: failure not stored", id);
+        }
     }
 }
 

@@ -193,10 +193,12 @@ TEST(GeoJson, PlanHasOneLineStringPerSortieFromBaseToBase) {
 TEST(GeoJson, PlanLayersKeepOneGeometryType) {
     const solver::Forest forest = load_forest("bench/instances/case1-s01.json");
     const solver::Plan plan = simple_plan(forest);
-    for (const json& f : plan_to_geojson(forest, plan, GeoLayer::points)["features"])
-        EXPECT_EQ(f["geometry"]["type"], "Point");
-    for (const json& f : plan_to_geojson(forest, plan, GeoLayer::sorties)["features"])
-        EXPECT_EQ(f["geometry"]["type"], "LineString");
+    // Named documents: a range-for over a temporary's ["features"] would read freed
+    // memory (the temporary dies before the loop body; C++23 only extends it).
+    const json points = plan_to_geojson(forest, plan, GeoLayer::points);
+    for (const json& f : points["features"]) EXPECT_EQ(f["geometry"]["type"], "Point");
+    const json sorties = plan_to_geojson(forest, plan, GeoLayer::sorties);
+    for (const json& f : sorties["features"]) EXPECT_EQ(f["geometry"]["type"], "LineString");
 }
 
 TEST(GeoJson, Wgs84PlanIsLonLatWithoutCrsMember) {
