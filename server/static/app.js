@@ -543,6 +543,26 @@ function wire() {
     if (key.value) sessionStorage.setItem('lookout-api-key', key.value);
     else sessionStorage.removeItem('lookout-api-key');
   });
+  // A plain link cannot send the Authorization header: with a key, download links to
+  // the API fetch the file with it and hand the browser a blob instead.
+  document.addEventListener('click', async (event) => {
+    const link = event.target.closest && event.target.closest('a[download]');
+    if (!link || !sessionStorage.getItem('lookout-api-key')) return;
+    const url = new URL(link.href, window.location.href);
+    if (url.origin !== window.location.origin || !url.pathname.startsWith('/v1/')) return;
+    event.preventDefault();
+    try {
+      const blob = await (await api(url.pathname + url.search)).blob();
+      const objectUrl = URL.createObjectURL(blob);
+      const temporary = el('a', { href: objectUrl, download: link.getAttribute('download') });
+      document.body.append(temporary);
+      temporary.click();
+      temporary.remove();
+      setTimeout(() => URL.revokeObjectURL(objectUrl), 10000);
+    } catch (error) {
+      showProblem(error, 'Could not download the file');
+    }
+  });
 }
 
 window.addEventListener('DOMContentLoaded', async () => {
