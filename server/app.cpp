@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <random>
 #include <stdexcept>
@@ -187,9 +188,14 @@ void App::stop(std::chrono::milliseconds grace) {
     if (!started_ || stopped_) return;
     stopped_ = true;
     spdlog::info("stopping: no new requests, running plans get {} ms", grace.count());
+    // The grace runs from now: the workers stop claiming at once, and the time HTTP
+    // takes to finish the requests in flight counts against it.
+    const auto deadline = Clock::now() + grace;
+    if (queue_) queue_->stop_claiming();
     if (http_) http_->stop();
     if (listener_.joinable()) listener_.join();
-    if (queue_) queue_->stop(grace);
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (queue_) queue_->stop(std::max(left, std::chrono::milliseconds{0}));
     release_lock();
     spdlog::info("stopped");
 }

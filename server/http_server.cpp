@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 
@@ -49,7 +50,10 @@ void address_of(int sock, bool peer, std::string& ip, int& port) {
 // headers, and per-read and per-write timeouts after that.
 class ConnectionStream final : public httplib::Stream {
   public:
-    ConnectionStream(int sock, const ConnectionLimits& limits) : sock_(sock), limits_(limits) {}
+    // `listening` is the server's socket; INVALID_SOCKET once the server stops, which
+    // ends a request whose headers are still arriving.
+    ConnectionStream(int sock, const ConnectionLimits& limits, const std::atomic<socket_t>& listening)
+        : sock_(sock), limits_(limits), listening_(listening) {}
 
     // A request begins: its line and headers must be in by now + header_timeout.
     void start_request() {
@@ -61,13 +65,12 @@ class ConnectionStream final : public httplib::Stream {
     bool broken() const { return broken_; }
     bool has_buffered() const { return begin_ < end_; }
 
-    bool is_readable() const override { return has_buffered() || wait_for(sock_, POLLIN, read_budget()); }
+    bool is_readable() const override { return has_buffered() || wait_readable(); }
     bool is_writable() const override { return wait_for(sock_, POLLOUT, limits_.write_timeout); }
 
     ssize_t read(char* ptr, size_t size) override {
         if (!has_buffered()) {
-            const milliseconds budget = read_budget();
-            if (budget.count() <= 0 || !wait_for(sock_, POLLIN, budget)) {
+            if (!wait_readable()) {
                 broken_ = true;
                 return -1;
             }
@@ -105,6 +108,18 @@ class ConnectionStream final : public httplib::Stream {
     socket_t socket() const override { return sock_; }
 
   private:
+    // Waits for data within the read budget, in slices while headers arrive so that a
+    // stopping server need not wait out a slow client's header deadline.
+    bool wait_readable() const {
+        for (;;) {
+            const milliseconds budget = read_budget();
+            if (budget.count() <= 0) return false;
+            if (!in_headers_) return wait_for(sock_, POLLIN, budget);
+            if (wait_for(sock_, POLLIN, std::min(budget, milliseconds(100)))) return true;
+            if (listening_ == INVALID_SOCKET) return false;
+        }
+    }
+
     milliseconds read_budget() const {
         if (!in_headers_) return limits_.read_timeout;
         const auto left = std::chrono::duration_cast<milliseconds>(header_deadline_ - Clock::now());
@@ -125,6 +140,7 @@ class ConnectionStream final : public httplib::Stream {
 
     int sock_;
     const ConnectionLimits& limits_;
+    const std::atomic<socket_t>& listening_;
     std::array<char, 16 * 1024> buffer_{};
     std::size_t begin_ = 0;
     std::size_t end_ = 0;
@@ -147,7 +163,7 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
     const int one = 1;
     ::setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
 
-    ConnectionStream stream(sock, limits_);
+    ConnectionStream stream(sock, limits_, svr_sock_);
     // Until the next request arrives: false when the connection stayed idle too long,
     // or the server is stopping (checked every 100 ms, as httplib does).
     const auto next_request = [&] {

@@ -75,6 +75,14 @@ int JobQueue::running() const {
     return static_cast<int>(running_.size());
 }
 
+void JobQueue::stop_claiming() {
+    {
+        std::lock_guard lock(mutex_);
+        draining_ = true;
+    }
+    wake_.notify_all();
+}
+
 void JobQueue::stop(std::chrono::milliseconds grace) {
     {
         std::unique_lock lock(mutex_);

@@ -41,6 +41,8 @@ class JobQueue {
     // database; a running one is marked and its solver asked to stop. Claims take the
     // same lock, so a job cannot start between the two.
     db::CancelResult cancel(db::Connection& connection, db::JobId id);
+    // Stops claiming new jobs; running ones go on. stop() does this first as well.
+    void stop_claiming();
     // Stops claiming, gives running jobs up to `grace` to finish, then stops them
     // (they return to queued, not cancelled) and joins the workers. Idempotent.
     void stop(std::chrono::milliseconds grace = std::chrono::milliseconds{0});

@@ -3,7 +3,8 @@
 half a request line and stall, and 10 trickle a header byte every 0.5 s (slowloris),
 GET /v1/health still answers quickly; the server drops the stalled and trickling
 connections after their deadlines (idle: the keep-alive timeout; headers: the read
-timeout for line and headers together).
+timeout for line and headers together), and a SIGTERM does not wait for clients that
+are still sending headers.
 
 usage: slow_clients_test.py BUILD/lookout
 """
@@ -89,8 +90,18 @@ def main(binary):
     for s in idle + stalled + trickling:
         s.close()
     alive = service.alive()
+    # SIGTERM while fresh clients are half-way through their headers: the server must not
+    # wait out their header deadlines before it exits.
+    late = [open_connection(service.port) for _ in range(STALLED)]
+    for s in late:
+        s.sendall(b"POST /v1/forests HTTP/1.1\r\nHost: x\r\nContent-")
+    time.sleep(0.3)
+    t_term = time.time()
     service.terminate()
-    service.proc.wait(timeout=30)
+    exit_code = service.proc.wait(timeout=30)
+    exit_s = time.time() - t_term
+    for s in late:
+        s.close()
 
     def closed_after(results):
         done = [t for t in results if t is not None]
@@ -103,8 +114,10 @@ def main(binary):
           f"max {1000 * max(latencies):.1f} ms (limit {1000 * HEALTH_MAX_S:.0f} ms)")
     print(f"idle: {closed_after(idle_closed)}; stalled: {closed_after(stalled_closed)}; "
           f"trickling: {closed_after(trickle_closed)} after sending at most {max(trickle_sent.values())} bytes")
+    print(f"SIGTERM with {STALLED} clients mid-headers: exit code {exit_code} after {exit_s:.2f} s "
+          f"(their header deadline: {READ_TIMEOUT_S} s)")
     ok = (max(latencies) <= HEALTH_MAX_S and all(t is not None for t in idle_closed + stalled_closed + trickle_closed)
-          and alive)
+          and alive and exit_code == 0 and exit_s < READ_TIMEOUT_S - 1)
     print("slow clients:", "1 passed, 0 failed" if ok else "0 passed, 1 failed")
     return 0 if ok else 1
 
