@@ -153,6 +153,7 @@ void App::start() {
     ConnectionLimits limits;
     limits.header_timeout = std::chrono::seconds(config_.read_timeout_s);
     limits.read_timeout = std::chrono::seconds(config_.read_timeout_s);
+    limits.request_timeout = std::chrono::seconds(std::max(config_.request_timeout_s, config_.read_timeout_s));
     limits.write_timeout = std::chrono::seconds(config_.write_timeout_s);
     limits.keep_alive_timeout = std::chrono::seconds(config_.keep_alive_timeout_s);
     http_ = std::make_unique<HttpServer>(limits);

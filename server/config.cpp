@@ -16,7 +16,7 @@ struct OptionName {
     const char* env;
 };
 
-constexpr std::array<OptionName, 23> kOptions{{
+constexpr std::array<OptionName, 24> kOptions{{
     {"host", "LOOKOUT_HOST"},
     {"port", "LOOKOUT_PORT"},
     {"db", "LOOKOUT_DB"},
@@ -30,6 +30,7 @@ constexpr std::array<OptionName, 23> kOptions{{
     {"max-json-depth", "LOOKOUT_MAX_JSON_DEPTH"},
     {"read-timeout", "LOOKOUT_READ_TIMEOUT"},
     {"write-timeout", "LOOKOUT_WRITE_TIMEOUT"},
+    {"request-timeout", "LOOKOUT_REQUEST_TIMEOUT"},
     {"keep-alive-timeout", "LOOKOUT_KEEP_ALIVE_TIMEOUT"},
     {"progress-interval-ms", "LOOKOUT_PROGRESS_INTERVAL_MS"},
     {"lease-ms", "LOOKOUT_LEASE_MS"},
@@ -74,7 +75,8 @@ const char* serve_usage() {
            "                     [--http-threads 64] [--max-queue 1000] [--max-body-bytes 8388608]\n"
            "                     [--max-points 5000] [--max-rounds 24] [--max-population 1000]\n"
            "                     [--max-generations 100000] [--max-time-limit 600] [--max-json-depth 32]\n"
-           "                     [--read-timeout 5] [--write-timeout 5] [--keep-alive-timeout 2]\n"
+           "                     [--read-timeout 5] [--write-timeout 5] [--request-timeout 60]\n"
+           "                     [--keep-alive-timeout 2]\n"
            "                     [--progress-interval-ms 1000] [--lease-ms 30000] [--max-attempts 3]\n"
            "                     [--drain-seconds 10] [--log-level info]\n"
            "                     [--cors-origins https://a.example,https://b.example] [--api-key-file FILE]\n"
@@ -116,6 +118,7 @@ Config parse_config(const std::vector<std::string>& args, const EnvLookup& env) 
     if (auto seconds = cli.integer("read-timeout", 1, 3600)) config.read_timeout_s = to_int(*seconds);
     if (auto seconds = cli.integer("write-timeout", 1, 3600)) config.write_timeout_s = to_int(*seconds);
     if (auto seconds = cli.integer("keep-alive-timeout", 1, 3600)) config.keep_alive_timeout_s = to_int(*seconds);
+    if (auto seconds = cli.integer("request-timeout", 1, 86400)) config.request_timeout_s = to_int(*seconds);
     if (auto ms = cli.integer("progress-interval-ms", 10, 600000)) config.progress_interval_ms = to_int(*ms);
     if (auto ms = cli.integer("lease-ms", 1000, 86400000)) config.lease_ms = to_int(*ms);
     if (auto attempts = cli.integer("max-attempts", 1, 100)) config.max_attempts = to_int(*attempts);
@@ -163,7 +166,7 @@ std::string describe(const Config& config) {
          << " max_population=" << config.plan.max_population << " max_generations=" << config.plan.max_generations
          << " max_time_limit_s=" << config.plan.max_time_limit_s << " max_json_depth=" << config.input.json.max_depth
          << " read_timeout_s=" << config.read_timeout_s << " write_timeout_s=" << config.write_timeout_s
-         << " keep_alive_timeout_s=" << config.keep_alive_timeout_s
+         << " request_timeout_s=" << config.request_timeout_s << " keep_alive_timeout_s=" << config.keep_alive_timeout_s
          << " progress_interval_ms=" << config.progress_interval_ms << " lease_ms=" << config.lease_ms
          << " max_attempts=" << config.max_attempts << " drain_seconds=" << config.drain_seconds
          << " cors_origins=" << config.cors_origins.size() << " api_keys=" << config.api_keys.size();

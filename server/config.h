@@ -24,7 +24,8 @@ struct Config {
     int max_queue = 1000;         // queued plans beyond which POST .../plans answers 503
     int retry_after_s = 2;        // Retry-After of 202 (poll interval) and 503 answers
     std::size_t max_body_bytes = 8 * 1024 * 1024;
-    int read_timeout_s = 5;        // each read of a request (a stalled client is dropped)
+    int read_timeout_s = 5;        // a request's line and headers in total, and each read of a body
+    int request_timeout_s = 60;    // a whole request, body included
     int write_timeout_s = 5;       // each write of a response
     int keep_alive_timeout_s = 2;  // an idle keep-alive connection is closed after this
     int progress_interval_ms = 1000;  // progress reaches the DB at most this often

@@ -55,11 +55,14 @@ class ConnectionStream final : public httplib::Stream {
     ConnectionStream(int sock, const ConnectionLimits& limits, const std::atomic<socket_t>& listening)
         : sock_(sock), limits_(limits), listening_(listening) {}
 
-    // A request begins: its line and headers must be in by now + header_timeout.
+    // A request begins: its line and headers must be in by now + header_timeout, all of
+    // it by now + request_timeout.
     void start_request() {
         in_headers_ = true;
         line_length_ = 0;
-        header_deadline_ = Clock::now() + limits_.header_timeout;
+        const auto now = Clock::now();
+        header_deadline_ = now + limits_.header_timeout;
+        request_deadline_ = now + limits_.request_timeout;
     }
     // A read or write timed out or failed: the connection is of no further use.
     bool broken() const { return broken_; }
@@ -121,8 +124,8 @@ class ConnectionStream final : public httplib::Stream {
     }
 
     milliseconds read_budget() const {
-        if (!in_headers_) return limits_.read_timeout;
-        const auto left = std::chrono::duration_cast<milliseconds>(header_deadline_ - Clock::now());
+        const auto now = Clock::now();
+        auto left = std::chrono::duration_cast<milliseconds>((in_headers_ ? header_deadline_ : request_deadline_) - now);
         return std::min(left, limits_.read_timeout);
     }
 
@@ -147,6 +150,7 @@ class ConnectionStream final : public httplib::Stream {
     bool in_headers_ = true;
     std::size_t line_length_ = 0;
     Clock::time_point header_deadline_{};
+    Clock::time_point request_deadline_{};
     bool broken_ = false;
 };
 

@@ -4,7 +4,7 @@
 // things cpp-httplib 0.11.4 gets wrong for a public service:
 //  - slow clients: its timeouts apply to each read, so a client sending one header
 //    byte every few seconds holds a pool thread for ever; here the request line and
-//    headers must arrive within one deadline;
+//    headers must arrive within one deadline, and the whole request within another;
 //  - refusals: it closes a connection with an unread body at once, so a client still
 //    sending gets a reset instead of the answer; here the connection is half-closed
 //    after the answer and the rest of the body is read and dropped for a bounded time
@@ -26,6 +26,7 @@ namespace lookout::server {
 struct ConnectionLimits {
     std::chrono::milliseconds header_timeout{5000};   // request line and headers, in total
     std::chrono::milliseconds read_timeout{5000};     // each read of a body
+    std::chrono::milliseconds request_timeout{60000}; // a whole request, body included
     std::chrono::milliseconds write_timeout{5000};    // each write of an answer
     std::chrono::milliseconds keep_alive_timeout{2000};  // idle time between requests
     std::size_t max_requests = 1000;                  // per connection
