@@ -77,8 +77,11 @@ void App::configure_http() {
     auto& http = *http_;
     const auto threads = static_cast<std::size_t>(config_.http_threads);
     http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-    // Timeouts and keep-alive are HttpServer's (ConnectionLimits, set in start());
-    // httplib's own setters apply to its connection loop, which HttpServer replaces.
+    // Timeouts and keep-alive are HttpServer's (ConnectionLimits, set in start()), whose
+    // connection loop replaces httplib's; these two only feed the Keep-Alive header
+    // httplib writes, so that it tells clients the truth.
+    http.set_keep_alive_timeout(config_.keep_alive_timeout_s);
+    http.set_keep_alive_max_count(ConnectionLimits{}.max_requests);
     http.set_payload_max_length(config_.max_body_bytes);
 
     // The API key and the body's framing and size are checked on the headers, before
