@@ -182,11 +182,18 @@ bool HttpServer::process_and_close_socket(socket_t sock) {
     };
 
     bool ok = true;
-    for (std::size_t left = limits_.max_requests; left > 0 && next_request(); --left) {
-        stream.start_request();
-        bool client_closes = false;
-        ok = process_request(stream, left == 1, client_closes, nullptr);
-        if (!ok || client_closes || stream.broken()) break;
+    // Nothing may escape into httplib's pool thread (std::terminate); handler exceptions
+    // are httplib's to map, this is for the rest (out of memory).
+    try {
+        for (std::size_t left = limits_.max_requests; left > 0 && next_request(); --left) {
+            stream.start_request();
+            bool client_closes = false;
+            ok = process_request(stream, left == 1, client_closes, nullptr);
+            if (!ok || client_closes || stream.broken()) break;
+        }
+    } catch (...) {
+        ::close(sock);
+        return false;
     }
     // A request answered without reading its body (close_after_response) ends with ok
     // false: let the answer out, then read and drop what the client is still sending,
