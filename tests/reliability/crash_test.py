@@ -43,20 +43,23 @@ def crash_loop(binary, forest, max_attempts=3):
     failed, with the reason, instead of crashing the server for ever."""
     db = temp_db()
     service = Service(binary, db, "--max-attempts", str(max_attempts)).start()
-    fid = service.json("POST", "/v1/forests", forest, expect=201)["id"]
-    pid = service.json("POST", f"/v1/forests/{fid}/plans",
-                       {"algorithm": "msga", "generations": 100000, "time_limit_s": 60}, expect=202)["id"]
-    for _ in range(max_attempts):
-        deadline = time.time() + 30
-        while service.json("GET", f"/v1/plans/{pid}", expect=200)["status"] != "running":
-            if time.time() > deadline:
-                raise AssertionError(f"plan {pid} never started")
-            time.sleep(0.02)
-        service.kill9()
-        service.start()
-    plan = service.json("GET", f"/v1/plans/{pid}", expect=200)
-    service.terminate()
-    service.proc.wait(timeout=30)
+    try:
+        fid = service.json("POST", "/v1/forests", forest, expect=201)["id"]
+        pid = service.json("POST", f"/v1/forests/{fid}/plans",
+                           {"algorithm": "msga", "generations": 100000, "time_limit_s": 60}, expect=202)["id"]
+        for _ in range(max_attempts):
+            deadline = time.time() + 30
+            while service.json("GET", f"/v1/plans/{pid}", expect=200)["status"] != "running":
+                if time.time() > deadline:
+                    raise AssertionError(f"plan {pid} never started")
+                time.sleep(0.02)
+            service.kill9()
+            service.start()
+        plan = service.json("GET", f"/v1/plans/{pid}", expect=200)
+    finally:
+        if service.proc.poll() is None:
+            service.terminate()
+            service.proc.wait(timeout=30)
     print(f"crash loop: after {max_attempts} kills mid-plan: status {plan['status']}, attempts {plan['attempts']}, "
           f"error {plan['error']!r}; integrity_check: {integrity(db)}")
     return (plan["status"] == "failed" and plan["attempts"] == max_attempts and
