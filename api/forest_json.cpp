@@ -129,7 +129,7 @@ solver::Forest forest_from_json(const json& body, const InputLimits& limits) {
     if (!body.contains("base")) {
         reader.fail("/base", "is required");
     } else if (crs && reader.object(body["base"], "/base", {axes(*crs).x, axes(*crs).y})) {
-        if (auto at = read_coord(reader, body["base"], "/base", frame)) forest.base = *at;
+        if (auto at = read_coord(reader, body["base"], "/base", frame)) forest.bases.front().at = *at;
     }
     if (!body.contains("points")) {
         reader.fail("/points", "is required");
@@ -159,7 +159,7 @@ void check_plannable(const solver::Forest& forest, const InputLimits& limits) {
     if (forest.points.size() > limits.max_points)
         errors.push_back({"/points", "has " + std::to_string(forest.points.size()) +
                                          " points; this server takes at most " + std::to_string(limits.max_points)});
-    check_range(errors, "/base", forest.crs, forest.base);
+    check_range(errors, "/base", forest.crs, forest.bases.front().at);
     for (std::size_t i = 0; i < forest.points.size(); ++i)
         check_range(errors, "/points/" + std::to_string(i), forest.crs, forest.points[i].at);
     if (errors.empty()) {
@@ -191,7 +191,7 @@ json to_json(const solver::Forest& forest) {
     json body = {
         {"name", forest.name},
         {"crs", forest.geo.projected.empty() ? std::string(solver::to_string(forest.crs)) : forest.geo.projected},
-        {"base", coordinates(frame, forest.base)},
+        {"base", coordinates(frame, forest.bases.front().at)},
         {"rounds", forest.rounds},
     };
     if (forest.geo.origin) body["origin"] = {{"lon", forest.geo.origin->x}, {"lat", forest.geo.origin->y}};

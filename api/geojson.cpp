@@ -58,7 +58,7 @@ solver::Forest lonlat_forest(const solver::Forest& forest, const char* what_file
 json forest_to_geojson(const solver::Forest& forest) {
     const solver::Forest lonlat = lonlat_forest(forest, "GeoJSON");
     json features = json::array();
-    features.push_back(point_feature(lonlat.base, base_properties(forest)));
+    features.push_back(point_feature(lonlat.bases.front().at, base_properties(forest)));
     for (const auto& point : lonlat.points)
         features.push_back(point_feature(point.at, {{"role", "point"},
                                                     {"name", point.name},
@@ -76,9 +76,9 @@ json plan_to_geojson(const solver::Forest& forest, const solver::Plan& plan, Geo
         for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
             const auto& sorties = plan.rounds[r].sorties;
             for (std::size_t s = 0; s < sorties.size(); ++s) {
-                json line = json::array({position(lonlat.base)});
+                json line = json::array({position(lonlat.bases.front().at)});
                 for (int node : sorties[s].stops) line.push_back(position(point_of(node).at));
-                line.push_back(position(lonlat.base));
+                line.push_back(position(lonlat.bases.front().at));
                 json properties = {{"round", r + 1}, {"sortie", s + 1}, {"km", sorties[s].km},
                                    {"stops", sorties[s].stops.size()}};
                 if (const auto minutes = solver::flight_minutes(sorties[s].km, forest.uav)) properties["minutes"] = *minutes;
@@ -89,7 +89,7 @@ json plan_to_geojson(const solver::Forest& forest, const solver::Plan& plan, Geo
         }
     }
     if (layer != GeoLayer::sorties) {
-        features.push_back(point_feature(lonlat.base, {{"role", "base"}}));
+        features.push_back(point_feature(lonlat.bases.front().at, {{"role", "base"}}));
         for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
             const auto& sorties = plan.rounds[r].sorties;
             for (std::size_t s = 0; s < sorties.size(); ++s)

@@ -59,7 +59,7 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
         << "<Style id=\"base\"><IconStyle><color>ffffffff</color><scale>1.4</scale><Icon><href>"
            "http://maps.google.com/mapfiles/kml/shapes/heliport.png</href></Icon></IconStyle></Style>\n";
     out << "<Placemark><name>Base station</name><styleUrl>#base</styleUrl>" << extended_data({{"role", "base"}})
-        << "<Point><coordinates>" << tuple(forest.base, 0)
+        << "<Point><coordinates>" << tuple(forest.bases.front().at, 0)
         << "</coordinates></Point></Placemark>\n";
     for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
         const auto& round = plan.rounds[r];
@@ -77,9 +77,9 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
                                   {"km", number(sortie.km, "%.3f")},
                                   {"stops", std::to_string(sortie.stops.size())}})
                 << "<LineString><tessellate>1</tessellate><altitudeMode>relativeToGround</altitudeMode>"
-                << "<coordinates>" << tuple(forest.base, 0);
+                << "<coordinates>" << tuple(forest.bases.front().at, 0);
             for (int node : sortie.stops) out << ' ' << tuple(point_of(node).at, options.alt_m);
-            out << ' ' << tuple(forest.base, 0) << "</coordinates></LineString></Placemark>\n";
+            out << ' ' << tuple(forest.bases.front().at, 0) << "</coordinates></LineString></Placemark>\n";
         }
         out << "</Folder>\n";
     }

@@ -141,7 +141,7 @@ json qgc_plan(const solver::Forest& input, const solver::Plan& plan, int round, 
     json items = json::array();
     int jump_id = 1;
     // TAKEOFF params: pitch, -, -, yaw, lat, lon, alt.
-    items.push_back(simple_item(jump_id++, kCmdNavTakeoff, {0, 0, 0, nullptr, forest.base.y, forest.base.x, alt}, alt));
+    items.push_back(simple_item(jump_id++, kCmdNavTakeoff, {0, 0, 0, nullptr, forest.bases.front().at.y, forest.bases.front().at.x, alt}, alt));
     for (int node : flight.stops) {
         const solver::Coord at = stop_at(forest, node);
         // NAV_WAYPOINT params: hold s, acceptance radius m, pass radius m, yaw, lat, lon, alt.
@@ -160,7 +160,7 @@ json qgc_plan(const solver::Forest& input, const solver::Plan& plan, int round, 
           {"cruiseSpeed", cruise},
           {"hoverSpeed", options.hover_speed_ms},
           {"globalPlanAltitudeMode", kAltitudeModeRelative},
-          {"plannedHomePosition", {forest.base.y, forest.base.x, options.home_alt_m}},
+          {"plannedHomePosition", {forest.bases.front().at.y, forest.bases.front().at.x, options.home_alt_m}},
           {"items", std::move(items)}}},
         {"geoFence", {{"circles", json::array()}, {"polygons", json::array()}, {"version", 2}}},
         {"rallyPoints", {{"points", json::array()}, {"version", 2}}},
@@ -173,8 +173,8 @@ std::string qgc_waypoints(const solver::Forest& input, const solver::Plan& plan,
     const solver::Sortie& flight = find_sortie(plan, round, sortie);
     std::string text = "QGC WPL 110\n";
     int index = 0;
-    text += wpl_line(index++, true, kFrameGlobal, kCmdNavWaypoint, forest.base, 0);
-    text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavTakeoff, forest.base, options.alt_m);
+    text += wpl_line(index++, true, kFrameGlobal, kCmdNavWaypoint, forest.bases.front().at, 0);
+    text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavTakeoff, forest.bases.front().at, options.alt_m);
     for (int node : flight.stops)
         text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavWaypoint, stop_at(forest, node), options.alt_m);
     text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdReturnToLaunch, {0, 0}, 0);

@@ -40,12 +40,12 @@ std::optional<solver::Forest> placed(const solver::Forest& forest) {
 json point_geometry(solver::Coord at) { return {{"type", "Point"}, {"coordinates", {at.x, at.y}}}; }
 
 json sortie_line(const solver::Forest& lonlat, const solver::Sortie& sortie) {
-    json line = json::array({{lonlat.base.x, lonlat.base.y}});
+    json line = json::array({{lonlat.bases.front().at.x, lonlat.bases.front().at.y}});
     for (int node : sortie.stops) {
         const auto& at = lonlat.points[static_cast<std::size_t>(node - 1)].at;
         line.push_back({at.x, at.y});
     }
-    line.push_back({lonlat.base.x, lonlat.base.y});
+    line.push_back({lonlat.bases.front().at.x, lonlat.bases.front().at.y});
     return line;
 }
 
@@ -206,7 +206,7 @@ json ogc_forest_feature(std::int64_t id, const solver::Forest& forest) {
                                                             : forest.geo.projected},
                        {"rounds", forest.rounds},
                        {"points", forest.points.size()}};
-    return feature(id, lonlat ? point_geometry(lonlat->base) : json(nullptr), std::move(properties));
+    return feature(id, lonlat ? point_geometry(lonlat->bases.front().at) : json(nullptr), std::move(properties));
 }
 
 std::vector<json> ogc_point_features(std::int64_t forest_id, const std::vector<std::int64_t>& point_ids,

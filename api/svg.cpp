@@ -59,7 +59,7 @@ const char* round_colour(std::size_t round) { return kRoundColours[round % kRoun
 class Projection {
   public:
     Projection(const solver::Forest& forest, double max_height_px) {
-        std::vector<Coord> all{forest.base};
+        std::vector<Coord> all{forest.bases.front().at};
         for (const auto& p : forest.points) all.push_back(p.at);
         double lo_x = all[0].x, hi_x = lo_x, lo_y = all[0].y, hi_y = lo_y;
         for (const Coord& c : all) {
@@ -174,7 +174,7 @@ void draw_marks(std::ostringstream& out, const solver::Forest& forest, const Pro
                 << xml_escape(point.name) << "</text>";
         out << "</g>\n";
     }
-    out << "</g>\n<g class=\"base\"><title>Base station</title>" << base_mark(p.u(forest.base), p.v(forest.base))
+    out << "</g>\n<g class=\"base\"><title>Base station</title>" << base_mark(p.u(forest.bases.front().at), p.v(forest.bases.front().at))
         << "</g>\n";
 }
 
@@ -246,7 +246,7 @@ std::string draw_map(const solver::Forest& forest, const solver::Plan* plan) {
 
     if (plan) {
         const auto at = [&](int node) -> Coord {
-            return node == 0 ? forest.base : forest.points[static_cast<std::size_t>(node - 1)].at;
+            return node == 0 ? forest.bases.front().at : forest.points[static_cast<std::size_t>(node - 1)].at;
         };
         out << "<g class=\"sorties\">\n";
         for (std::size_t r = 0; r < plan->rounds.size(); ++r) {
@@ -256,7 +256,7 @@ std::string draw_map(const solver::Forest& forest, const solver::Plan* plan) {
             for (std::size_t s = 0; s < sorties.size(); ++s) {
                 std::vector<int> nodes{0};
                 nodes.insert(nodes.end(), sorties[s].stops.begin(), sorties[s].stops.end());
-                std::string d = move_to(p.u(forest.base), p.v(forest.base));
+                std::string d = move_to(p.u(forest.bases.front().at), p.v(forest.bases.front().at));
                 std::string arrows;
                 for (std::size_t k = 0; k < nodes.size(); ++k) {
                     const Coord a = at(nodes[k]), b = at(k + 1 < nodes.size() ? nodes[k + 1] : 0);

@@ -34,7 +34,7 @@ Forest read_forest(const std::string& name) {
         return forest.crs == Crs::wgs84 ? Coord{at.at("lon").get<double>(), at.at("lat").get<double>()}
                                         : Coord{at.at("x").get<double>(), at.at("y").get<double>()};
     };
-    forest.base = coord(doc.at("base"));
+    forest.bases.front().at = coord(doc.at("base"));
     forest.rounds = doc.value("rounds", 2);
     if (doc.contains("uav")) {
         const auto& uav = doc.at("uav");

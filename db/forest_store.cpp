@@ -49,8 +49,8 @@ ForestId ForestStore::create(const solver::Forest& forest) {
                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
     insert.bind(1, forest.name)
         .bind(2, solver::to_string(forest.crs))
-        .bind(3, forest.base.x)
-        .bind(4, forest.base.y)
+        .bind(3, forest.bases.front().at.x)
+        .bind(4, forest.bases.front().at.y)
         .bind(5, forest.rounds)
         .bind(6, forest.uav.max_leg_km)
         .bind(7, forest.uav.max_sortie_km)
@@ -112,7 +112,7 @@ StoredForest ForestStore::get_settings(ForestId id) {
     auto& forest = stored.forest;
     forest.name = query.column_text(0);
     forest.crs = crs_from(query.column_text(1));
-    forest.base = {query.column_double(2), query.column_double(3)};
+    forest.bases.front().at = {query.column_double(2), query.column_double(3)};
     forest.rounds = query.column_int(4);
     forest.uav.max_leg_km = query.column_optional_double(5);
     forest.uav.max_sortie_km = query.column_optional_double(6);

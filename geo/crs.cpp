@@ -132,7 +132,7 @@ solver::Forest wgs84_view(const solver::Forest& forest) {
     solver::Forest view = forest;
     view.crs = solver::Crs::wgs84;
     view.geo = {};
-    view.base = transform.to_lonlat(forest.base);
+    view.bases.front().at = transform.to_lonlat(forest.bases.front().at);
     for (auto& point : view.points) point.at = transform.to_lonlat(point.at);
     return view;
 }

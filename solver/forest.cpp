@@ -18,4 +18,16 @@ std::optional<Crs> parse_crs(std::string_view text) {
     return std::nullopt;
 }
 
+bool has_fleet_fields(const Forest& forest) {
+    return forest.bases.size() != 1 || forest.bases.front().name != kSingleBaseName || !forest.no_fly.empty() ||
+           needs_fleet_planner(forest);
+}
+
+bool needs_fleet_planner(const Forest& forest) {
+    if (forest.round_minutes) return true;
+    int uavs = 0;
+    for (const Base& base : forest.bases) uavs += base.uavs;
+    return uavs > 1;
+}
+
 }  // namespace lookout::solver

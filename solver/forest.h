@@ -31,12 +31,33 @@ struct Point {
     bool operator==(const Point&) const = default;
 };
 
-// Limits of one UAV; an absent value means no limit (or unknown speed).
+// Limits of one UAV (every UAV of the forest has the same); an absent value means no
+// limit (or unknown speed). turnaround_min: minutes between two sorties one UAV flies in
+// a round (battery swap or charge); absent means 0.
 struct UavLimits {
     std::optional<double> max_leg_km;
     std::optional<double> max_sortie_km;
     std::optional<double> speed_kmh;
+    std::optional<double> turnaround_min;
     bool operator==(const UavLimits&) const = default;
+};
+
+// A dock with `uavs` UAVs stationed at it. A document's single `base` is a Base named
+// kSingleBaseName.
+inline constexpr std::string_view kSingleBaseName = "base";
+struct Base {
+    std::string name{kSingleBaseName};
+    Coord at;
+    int uavs = 1;
+    bool operator==(const Base&) const = default;
+};
+
+// Airspace no UAV may enter: one simple ring in the forest's coordinates, without a
+// closing vertex. A flight may follow its edges and pass through its corners.
+struct Zone {
+    std::string name;
+    std::vector<Coord> ring;
+    bool operator==(const Zone&) const = default;
 };
 
 // Where a planar forest lies on Earth; the solver never reads it (its distances stay
@@ -54,11 +75,26 @@ struct Forest {
     std::string name;
     Crs crs = Crs::planar;
     GeoReference geo;  // planar forests only
-    Coord base;
+    // At least one. bases.front() is "the base" of a single-base forest.
+    std::vector<Base> bases{Base{}};
     int rounds = 2;
     UavLimits uav;
+    // Every UAV's sorties plus turnarounds in one round fit in this many minutes (needs
+    // uav.speed_kmh); absent: no window.
+    std::optional<double> round_minutes;
+    std::vector<Zone> no_fly;
     std::vector<Point> points;
     bool operator==(const Forest&) const = default;
 };
+
+// The forest uses a field beyond the paper's one UAV from one base in open sky: several
+// bases, a base not named kSingleBaseName, more than one UAV, a round window or no-fly
+// zones. Its plan documents then give each sortie as an object (base, uav, points, path).
+bool has_fleet_fields(const Forest& forest);
+
+// More than one UAV or a round window: only a fleet planner honours it (the paper's
+// algorithms plan one UAV without a clock). Zones alone are not: they only change the
+// distances.
+bool needs_fleet_planner(const Forest& forest);
 
 }  // namespace lookout::solver

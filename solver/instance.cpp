@@ -7,13 +7,17 @@
 
 namespace lookout::solver {
 
-Instance::Instance(const Forest& forest) : rounds_(forest.rounds), uav_(forest.uav) {
+Instance::Instance(const Forest& forest)
+    : rounds_(forest.rounds), uav_(forest.uav), round_minutes_(forest.round_minutes),
+      needs_fleet_planner_(solver::needs_fleet_planner(forest)) {
     // Everything that can make the forest unplannable, before the O(n^2) matrix.
     check_reachable(forest);
 
     const int n = static_cast<int>(forest.points.size()) + 1;
-    std::vector<Coord> at(static_cast<std::size_t>(n));
-    at[0] = forest.base;
+    std::vector<Coord> at(static_cast<std::size_t>(n) + forest.bases.size() - 1);
+    at[0] = forest.bases.front().at;
+    for (const Base& base : forest.bases) uavs_.push_back(base.uavs);
+    for (std::size_t b = 1; b < forest.bases.size(); ++b) at[static_cast<std::size_t>(n) + b - 1] = forest.bases[b].at;
     is_high_.assign(static_cast<std::size_t>(n), false);
     for (int i = 1; i < n; ++i) {
         const Point& p = forest.points[static_cast<std::size_t>(i - 1)];
@@ -23,7 +27,8 @@ Instance::Instance(const Forest& forest) : rounds_(forest.rounds), uav_(forest.u
     }
 
     nodes_ = n;
-    const auto size = static_cast<std::size_t>(n);
+    const std::size_t size = at.size();
+    stride_ = size;
     km_.assign(size * size, 0.0);
     for (std::size_t i = 0; i < size; ++i) {
         for (std::size_t j = i + 1; j < size; ++j) {
@@ -38,5 +43,7 @@ Instance::Instance(const Forest& forest) : rounds_(forest.rounds), uav_(forest.u
 }
 
 bool Instance::leg_ok(double leg_km) const { return leg_within(uav_, leg_km); }
+
+std::vector<Coord> Instance::detour(int, int) const { return {}; }
 
 }  // namespace lookout::solver

@@ -2,6 +2,7 @@
 // The immutable problem a solver works on: node numbering, distances, limits.
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -33,12 +34,26 @@ class Instance {
     // Throws InfeasibleInstance.
     explicit Instance(const Forest& forest);
 
-    // Node 0 is the base, node i is forest.points[i - 1].
+    // Node 0 is forest.bases[0], node i (1 .. point_count()) is forest.points[i - 1], and
+    // base b > 0 is node base_node(b) = point_count() + b. node_count() counts base 0 and
+    // the points only: the paper's single-base algorithms work on nodes 0 .. node_count()-1
+    // and never meet another base. km() takes every node, bases included; with no-fly
+    // zones it is the length of the shortest path around them.
     double km(int from, int to) const {
-        return km_[static_cast<std::size_t>(from) * static_cast<std::size_t>(nodes_) + static_cast<std::size_t>(to)];
+        return km_[static_cast<std::size_t>(from) * stride_ + static_cast<std::size_t>(to)];
     }
     int node_count() const { return nodes_; }
     int point_count() const { return node_count() - 1; }
+    int base_count() const { return static_cast<int>(uavs_.size()); }
+    int base_node(int base) const { return base == 0 ? 0 : point_count() + base; }
+    // UAVs stationed at a base (index into forest.bases).
+    int uavs(int base) const { return uavs_[static_cast<std::size_t>(base)]; }
+    const std::optional<double>& round_minutes() const { return round_minutes_; }
+    // More than one UAV or a round window (solver::needs_fleet_planner of the forest).
+    bool needs_fleet_planner() const { return needs_fleet_planner_; }
+    // The zone corners a flight from `from` to `to` passes, in flying order and in the
+    // forest's coordinates; empty when the straight leg is clear.
+    std::vector<Coord> detour(int from, int to) const;
     // Nodes of high- and low-level points, ascending.
     std::span<const int> high() const { return high_; }
     std::span<const int> low() const { return low_; }
@@ -54,12 +69,16 @@ class Instance {
 
   private:
     int nodes_ = 0;
-    std::vector<double> km_;  // row-major nodes_ x nodes_, symmetric
+    std::size_t stride_ = 0;  // every node, bases included
+    std::vector<double> km_;  // row-major stride_ x stride_, symmetric
     std::vector<int> high_, low_;
     std::vector<bool> is_high_;
     int rounds_ = 1;
     UavLimits uav_;
     bool limits_bind_ = false;
+    std::vector<int> uavs_;
+    std::optional<double> round_minutes_;
+    bool needs_fleet_planner_ = false;
 };
 
 }  // namespace lookout::solver

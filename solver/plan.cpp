@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
 
 namespace lookout::solver {
 namespace {
@@ -14,9 +16,12 @@ std::string where(std::size_t r, std::size_t s) {
 
 }  // namespace
 
-double sortie_km(const Instance& instance, const std::vector<int>& stops) {
+double sortie_km(const Instance& instance, const std::vector<int>& stops) { return sortie_km(instance, 0, stops); }
+
+double sortie_km(const Instance& instance, int base, const std::vector<int>& stops) {
     if (stops.empty()) return 0;
-    double km = instance.km(0, stops.front()) + instance.km(stops.back(), 0);
+    const int home = instance.base_node(base);
+    double km = instance.km(home, stops.front()) + instance.km(stops.back(), home);
     for (std::size_t i = 1; i < stops.size(); ++i) km += instance.km(stops[i - 1], stops[i]);
     return km;
 }
@@ -26,7 +31,7 @@ void evaluate(const Instance& instance, Plan& plan) {
     for (Round& round : plan.rounds) {
         round.km = 0;
         for (Sortie& sortie : round.sorties) {
-            sortie.km = sortie_km(instance, sortie.stops);
+            sortie.km = sortie_km(instance, sortie.base, sortie.stops);
             round.km += sortie.km;
         }
         plan.total_km += round.km;
@@ -44,10 +49,21 @@ std::vector<std::string> check_feasible(const Instance& instance, const Plan& pl
     for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
         const Round& round = plan.rounds[r];
         std::vector<int> high_visits(static_cast<std::size_t>(n), 0);
+        std::map<std::pair<int, int>, std::vector<double>> uav_sortie_km;
         double round_km = 0;
         for (std::size_t s = 0; s < round.sorties.size(); ++s) {
             const Sortie& sortie = round.sorties[s];
             if (sortie.stops.empty()) problems.push_back(where(r, s) + " is empty");
+            if (sortie.base < 0 || sortie.base >= instance.base_count()) {
+                problems.push_back(where(r, s) + " flies from unknown base " + std::to_string(sortie.base));
+                continue;
+            }
+            if (sortie.uav < 1 || sortie.uav > instance.uavs(sortie.base)) {
+                problems.push_back(where(r, s) + " names UAV " + std::to_string(sortie.uav) + " of base " +
+                                   std::to_string(sortie.base) + ", which has " +
+                                   std::to_string(instance.uavs(sortie.base)));
+                continue;
+            }
             bool nodes_ok = true;
             for (int node : sortie.stops) {
                 if (node <= 0 || node >= n) {
@@ -60,21 +76,32 @@ std::vector<std::string> check_feasible(const Instance& instance, const Plan& pl
                 }
             }
             if (!nodes_ok) continue;
-            const double km = sortie_km(instance, sortie.stops);
+            const double km = sortie_km(instance, sortie.base, sortie.stops);
+            uav_sortie_km[{sortie.base, sortie.uav}].push_back(km);
             if (!close(sortie.km, km))
                 problems.push_back(where(r, s) + " reports " + std::to_string(sortie.km) +
                                    " km, recomputed " + std::to_string(km));
             if (instance.uav().max_sortie_km && km > *instance.uav().max_sortie_km + 1e-9)
                 problems.push_back(where(r, s) + " flies " + std::to_string(km) +
                                    " km, beyond max_sortie_km");
-            int prev = 0;
+            const int home = instance.base_node(sortie.base);
+            int prev = home;
             for (std::size_t i = 0; i <= sortie.stops.size() && !sortie.stops.empty(); ++i) {
-                const int next = i < sortie.stops.size() ? sortie.stops[i] : 0;
+                const int next = i < sortie.stops.size() ? sortie.stops[i] : home;
                 if (!instance.leg_ok(instance.km(prev, next)))
                     problems.push_back(where(r, s) + " has a leg beyond max_leg_km");
                 prev = next;
             }
             round_km += km;
+        }
+        if (instance.round_minutes()) {
+            for (const auto& [uav, kms] : uav_sortie_km) {
+                const double busy = busy_minutes(kms, instance.uav());
+                if (busy > *instance.round_minutes() + 1e-6)
+                    problems.push_back("round " + std::to_string(r + 1) + ": UAV " + std::to_string(uav.second) +
+                                       " of base " + std::to_string(uav.first) + " is busy " + std::to_string(busy) +
+                                       " min, beyond round_minutes");
+            }
         }
         for (int node : instance.high())
             if (high_visits[static_cast<std::size_t>(node)] != 1)
@@ -102,6 +129,13 @@ std::vector<std::string> check_feasible(const Instance& instance, const Plan& pl
 std::optional<double> flight_minutes(double km, const UavLimits& uav) {
     if (!uav.speed_kmh) return std::nullopt;
     return km / *uav.speed_kmh * 60.0;
+}
+
+double busy_minutes(const std::vector<double>& sortie_km, const UavLimits& uav) {
+    if (sortie_km.empty()) return 0;
+    double minutes = uav.turnaround_min.value_or(0) * static_cast<double>(sortie_km.size() - 1);
+    for (double km : sortie_km) minutes += flight_minutes(km, uav).value_or(0);
+    return minutes;
 }
 
 }  // namespace lookout::solver

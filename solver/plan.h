@@ -9,10 +9,13 @@
 
 namespace lookout::solver {
 
-// One flight base -> stops -> base. Stops are node numbers; the base is not listed.
+// One flight base -> stops -> base by one UAV. Stops are node numbers; the base is not
+// listed. base indexes forest.bases; uav counts from 1 at that base.
 struct Sortie {
     std::vector<int> stops;
     double km = 0;
+    int base = 0;
+    int uav = 1;
 };
 
 struct Round {
@@ -36,18 +39,24 @@ struct Plan {
     std::optional<Certificate> certificate;
 };
 
-// Length of the closed flight base -> stops -> base.
+// Length of the closed flight base -> stops -> base (base 0 unless given).
 double sortie_km(const Instance& instance, const std::vector<int>& stops);
+double sortie_km(const Instance& instance, int base, const std::vector<int>& stops);
 
 // Recomputes every sortie, round and total distance of the plan in place.
 void evaluate(const Instance& instance, Plan& plan);
 
 // Every way the plan breaks the model: round count, high points once per round, low
-// points once per day, unknown or base nodes, empty sorties, leg and sortie limits,
-// distances that differ from the recomputed ones. Empty when the plan is feasible.
+// points once per day, unknown or base nodes, empty sorties, unknown bases or UAVs, leg
+// and sortie limits, round windows, distances that differ from the recomputed ones.
+// Empty when the plan is feasible.
 std::vector<std::string> check_feasible(const Instance& instance, const Plan& plan);
 
 // Flight time in minutes for a distance, when the UAV speed is known.
 std::optional<double> flight_minutes(double km, const UavLimits& uav);
+
+// Minutes one UAV is busy in a round: its sorties' flight minutes plus the turnarounds
+// between them. Needs the speed.
+double busy_minutes(const std::vector<double>& sortie_km, const UavLimits& uav);
 
 }  // namespace lookout::solver

@@ -38,7 +38,7 @@ void check_point_fields(const Forest& forest, const Point& point, std::size_t in
 
 // base -> point -> base within both limits: the shortest sortie that visits the point.
 void check_point_reach(const Forest& forest, const Point& point, const std::string& field) {
-    const double out_km = distance_km(forest.crs, forest.base, point.at);
+    const double out_km = distance_km(forest.crs, forest.bases.front().at, point.at);
     if (!leg_within(forest.uav, out_km))
         throw InfeasibleInstance("point '" + point.name + "' is " + describe(out_km) +
                                      " km from the base, beyond uav.max_leg_km " + describe(*forest.uav.max_leg_km),
@@ -47,6 +47,30 @@ void check_point_reach(const Forest& forest, const Point& point, const std::stri
         throw InfeasibleInstance("point '" + point.name + "' needs a sortie of " + describe(2 * out_km) +
                                      " km, beyond uav.max_sortie_km " + describe(*forest.uav.max_sortie_km),
                                  field);
+}
+
+// The field of base b: "/base" for a document's single base, "/bases/<b>" otherwise.
+std::string base_field(const Forest& forest, std::size_t b) {
+    if (forest.bases.size() == 1 && forest.bases.front().name == kSingleBaseName) return "/base";
+    return "/bases/" + std::to_string(b);
+}
+
+void check_bases(const Forest& forest) {
+    if (forest.bases.empty()) throw InfeasibleInstance("the forest needs a base", "/bases");
+    std::unordered_set<std::string_view> seen;
+    for (std::size_t b = 0; b < forest.bases.size(); ++b) {
+        const Base& base = forest.bases[b];
+        const std::string field = base_field(forest, b);
+        if (base.name.empty()) throw InfeasibleInstance("base " + std::to_string(b + 1) + " has no name", field + "/name");
+        if (!seen.insert(base.name).second)
+            throw InfeasibleInstance("base name '" + base.name + "' is used twice", field + "/name");
+        if (!valid_coord(forest.crs, base.at))
+            throw InfeasibleInstance(b == 0 && field == "/base" ? std::string("base has an invalid coordinate")
+                                                                : "base '" + base.name + "' has an invalid coordinate",
+                                     field);
+        if (base.uavs < 1)
+            throw InfeasibleInstance("base '" + base.name + "' needs at least 1 UAV", field + "/uavs");
+    }
 }
 
 }  // namespace
@@ -60,7 +84,15 @@ void check_settings(const Forest& forest) {
     check_limit("max_leg_km", forest.uav.max_leg_km);
     check_limit("max_sortie_km", forest.uav.max_sortie_km);
     check_limit("speed_kmh", forest.uav.speed_kmh);
-    if (!valid_coord(forest.crs, forest.base)) throw InfeasibleInstance("base has an invalid coordinate", "/base");
+    if (forest.uav.turnaround_min && !(std::isfinite(*forest.uav.turnaround_min) && *forest.uav.turnaround_min >= 0))
+        throw InfeasibleInstance("uav.turnaround_min must be a number of minutes, 0 or more", "/uav/turnaround_min");
+    if (forest.round_minutes) {
+        if (!(std::isfinite(*forest.round_minutes) && *forest.round_minutes > 0))
+            throw InfeasibleInstance("round_minutes must be a positive number", "/round_minutes");
+        if (!forest.uav.speed_kmh)
+            throw InfeasibleInstance("round_minutes needs uav.speed_kmh to turn km into minutes", "/round_minutes");
+    }
+    check_bases(forest);
 }
 
 void check_point(const Forest& forest, const Point& point, std::size_t index) {

@@ -28,15 +28,15 @@ TEST(Crs, ProjectedForestIsKmForTheSolverAndMetresInItsDocument) {
     EXPECT_EQ(forest.crs, solver::Crs::planar);
     EXPECT_EQ(forest.geo.projected, "EPSG:25832");
     EXPECT_DOUBLE_EQ(forest.geo.unit_km, 0.001);
-    EXPECT_DOUBLE_EQ(forest.points[0].at.x - forest.base.x, 3.0);  // Euclidean metres -> km
-    EXPECT_DOUBLE_EQ(forest.points[0].at.y - forest.base.y, 4.0);
+    EXPECT_DOUBLE_EQ(forest.points[0].at.x - forest.bases.front().at.x, 3.0);  // Euclidean metres -> km
+    EXPECT_DOUBLE_EQ(forest.points[0].at.y - forest.bases.front().at.y, 4.0);
     const json document = to_json(forest);
     EXPECT_EQ(document["crs"], "EPSG:25832");
     EXPECT_NEAR(document["points"][0]["x"].get<double>(), 458000, 1e-6);
     EXPECT_EQ(parse_forest(document.dump()).geo, forest.geo);
 
     // PROJ's answer for UTM 32N: 455000 E, 5330000 N is near 8.39 E, 48.12 N.
-    const solver::Coord lonlat = geo::LonLatTransform(forest).to_lonlat(forest.base);
+    const solver::Coord lonlat = geo::LonLatTransform(forest).to_lonlat(forest.bases.front().at);
     EXPECT_NEAR(lonlat.x, 8.392, 0.01);
     EXPECT_NEAR(lonlat.y, 48.12, 0.01);
 }

@@ -39,7 +39,7 @@ TEST(ForestJson, ReadsEverySharedInstanceCopy) {
     }
     const solver::Forest wgs = parse_forest(read("bench/instances/wgs84-blackforest-s01.json"));
     EXPECT_EQ(wgs.crs, solver::Crs::wgs84);
-    EXPECT_DOUBLE_EQ(wgs.base.x, 8.3);
+    EXPECT_DOUBLE_EQ(wgs.bases.front().at.x, 8.3);
     EXPECT_EQ(wgs.uav.max_sortie_km, 120.0);
     EXPECT_EQ(wgs.uav.speed_kmh, 54.0);
 }

@@ -56,13 +56,13 @@ solver::Forest placed(const char* path) {
 void expect_same_within_1mm(const solver::Forest& got, const solver::Forest& sent) {
     solver::Forest moved = got;
     ASSERT_EQ(got.points.size(), sent.points.size());
-    EXPECT_LT(std::hypot(got.base.x - sent.base.x, got.base.y - sent.base.y), 1e-6);
+    EXPECT_LT(std::hypot(got.bases.front().at.x - sent.bases.front().at.x, got.bases.front().at.y - sent.bases.front().at.y), 1e-6);
     for (std::size_t i = 0; i < sent.points.size(); ++i) {
         EXPECT_LT(std::hypot(got.points[i].at.x - sent.points[i].at.x, got.points[i].at.y - sent.points[i].at.y), 1e-6)
             << sent.points[i].name;
         moved.points[i].at = sent.points[i].at;
     }
-    moved.base = sent.base;
+    moved.bases.front().at = sent.bases.front().at;
     EXPECT_EQ(moved, sent);  // names, levels, settings and the coordinate system itself
 }
 
@@ -74,7 +74,7 @@ TEST(GeoJson, ForestRoundTripsWithin1mmInEveryCoordinateSystem) {
     solver::Forest utm = load_forest("bench/instances/case1-s01.json");
     utm.geo.projected = "EPSG:25832";
     utm.geo.unit_km = 0.001;
-    utm.base = {455.0, 5330.0};
+    utm.bases.front().at = {455.0, 5330.0};
     for (auto& p : utm.points) p.at = {455.0 + p.at.x, 5330.0 + p.at.y};
     const json exported = forest_to_geojson(utm);
     EXPECT_EQ(exported["features"][0]["properties"]["crs"], "EPSG:25832");
@@ -82,7 +82,7 @@ TEST(GeoJson, ForestRoundTripsWithin1mmInEveryCoordinateSystem) {
     expect_same_within_1mm(parse_forest_geojson(exported.dump()), utm);
     solver::Forest wgs84 = testing::tiny_planar_forest();
     wgs84.crs = solver::Crs::wgs84;
-    wgs84.base = {8.3, 48.55};
+    wgs84.bases.front().at = {8.3, 48.55};
     for (auto& p : wgs84.points) p.at = {8.3 + p.at.x / 100, 48.55 + p.at.y / 100};
     wgs84.uav.speed_kmh = 54;
     wgs84.uav.max_sortie_km = 80;
@@ -159,7 +159,7 @@ TEST(GeoJson, ParsesACollectionFromAGisTool) {
     EXPECT_EQ(forest.crs, solver::Crs::wgs84);
     EXPECT_EQ(forest.rounds, 3);
     EXPECT_EQ(forest.uav.max_leg_km, 50);
-    EXPECT_EQ(forest.base, (solver::Coord{8.3, 48.5}));
+    EXPECT_EQ(forest.bases.front().at, (solver::Coord{8.3, 48.5}));
     ASSERT_EQ(forest.points.size(), 2u);
     EXPECT_EQ(forest.points[0].name, "T1");
     EXPECT_EQ(forest.points[0].at, (solver::Coord{8.35, 48.6}));
@@ -252,7 +252,7 @@ TEST(GeoJson, PlanHasOneLineStringPerSortieFromBaseToBase) {
             const auto& sortie = plan.rounds[static_cast<std::size_t>(r)].sorties[static_cast<std::size_t>(s)];
             const json& line = feature["geometry"]["coordinates"];
             ASSERT_EQ(line.size(), sortie.stops.size() + 2);
-            EXPECT_EQ(line.front(), json::array({forest.base.x, forest.base.y}));
+            EXPECT_EQ(line.front(), json::array({forest.bases.front().at.x, forest.bases.front().at.y}));
             EXPECT_EQ(line.back(), line.front());
             const auto& first = forest.points[static_cast<std::size_t>(sortie.stops[0] - 1)].at;
             EXPECT_EQ(line[1], json::array({first.x, first.y}));

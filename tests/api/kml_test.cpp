@@ -73,7 +73,7 @@ TEST(Kml, ProjectedForestIsTransformedToLonLat) {
     solver::Forest forest = load_forest("bench/instances/case1-s01.json");
     forest.geo.projected = "EPSG:25832";
     forest.geo.unit_km = 0.001;
-    forest.base = {455.0, 5330.0};
+    forest.bases.front().at = {455.0, 5330.0};
     for (auto& p : forest.points) p.at = {455.0 + p.at.x, 5330.0 + p.at.y};
     const std::string kml = route_kml(forest, simple_plan(forest));
     EXPECT_NE(kml.find("<coordinates>8.39"), std::string::npos) << kml.substr(0, 2000);
@@ -87,7 +87,7 @@ TEST(Kml, PlanarForestIsRefused) {
 TEST(Kml, NamesAreEscaped) {
     solver::Forest forest = testing::tiny_planar_forest();
     forest.crs = solver::Crs::wgs84;
-    forest.base = {8.3, 48.5};
+    forest.bases.front().at = {8.3, 48.5};
     for (auto& p : forest.points) p.at = {8.3 + p.at.x / 100, 48.5 + p.at.y / 100};
     const std::string text = route_kml(forest, simple_plan(forest));
     EXPECT_NE(text.find("L&lt;2&gt;"), std::string::npos);

@@ -103,8 +103,8 @@ TEST(Svg, ProjectionAttributesInvertToThePointCoordinates) {
         const std::size_t ys = svg.find("y=\"", xs) + 3;
         const double u = std::stod(svg.substr(xs)) + 7, v = std::stod(svg.substr(ys)) + 7;
         const double tolerance = forest.crs == solver::Crs::wgs84 ? 1e-3 : 0.1;
-        EXPECT_NEAR(x0 + u / sx, forest.base.x, tolerance) << path;
-        EXPECT_NEAR(y0 - v / sy, forest.base.y, tolerance) << path;
+        EXPECT_NEAR(x0 + u / sx, forest.bases.front().at.x, tolerance) << path;
+        EXPECT_NEAR(y0 - v / sy, forest.bases.front().at.y, tolerance) << path;
         if (forest.crs == solver::Crs::wgs84) {
             EXPECT_LT(sx, sy);  // a degree of longitude is shorter at 48 N
         }
@@ -124,7 +124,7 @@ TEST(Svg, ForestWithOnlyTheBaseStillDraws) {
     solver::Forest forest;
     forest.name = "empty";
     forest.crs = solver::Crs::wgs84;
-    forest.base = {8.3, 48.5};
+    forest.bases.front().at = {8.3, 48.5};
     const auto svg = parse_xml(forest_svg(forest));
     EXPECT_EQ(count_of(svg, "g.point"), 0);
     EXPECT_TRUE(std::isfinite(std::stod(svg["attrs"]["data-sx"].get<std::string>())));

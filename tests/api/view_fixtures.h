@@ -52,7 +52,7 @@ inline solver::Forest tiny_planar_forest() {
     solver::Forest forest;
     forest.name = "tiny <&> \"forest\"";
     forest.crs = solver::Crs::planar;
-    forest.base = {0, 0};
+    forest.bases.front().at = {0, 0};
     forest.rounds = 2;
     forest.points = {{"H1", solver::Level::high, {3, 4}},
                      {"H2", solver::Level::high, {8, 1}},

@@ -13,7 +13,7 @@ solver::Forest small_forest() {
     solver::Forest forest;
     forest.name = "small";
     forest.crs = solver::Crs::planar;
-    forest.base = {0, 0};
+    forest.bases.front().at = {0, 0};
     forest.rounds = 2;
     forest.uav.max_leg_km = 100;
     forest.points = {{"H1", solver::Level::high, {1, 2}},

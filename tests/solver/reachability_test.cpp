@@ -82,13 +82,13 @@ TEST(Reachability, RefusesEachCauseNamingTheField) {
     forest.points[1].at.x = std::numeric_limits<double>::quiet_NaN();
     EXPECT_EQ(verdict_of([&] { check_reachable(forest); }).field, "/points/1");
     forest.points[1].at.x = 2;
-    forest.base.y = std::numeric_limits<double>::infinity();
+    forest.bases.front().at.y = std::numeric_limits<double>::infinity();
     EXPECT_EQ(verdict_of([&] { check_reachable(forest); }).field, "/base");
 }
 
 TEST(Reachability, WorksInDegreesForWgs84) {
     Forest forest = line_forest(Crs::wgs84);
-    forest.base = {0, 0};
+    forest.bases.front().at = {0, 0};
     forest.uav.max_leg_km = 400;  // L4 is 4 degrees of longitude (~445 km) out
     const Verdict leg = verdict_of([&] { check_reachable(forest); });
     EXPECT_EQ(leg.field, "/points/3");

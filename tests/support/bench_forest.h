@@ -29,7 +29,7 @@ inline solver::Forest bench_forest(const std::string& name) {
     solver::Forest forest;
     forest.name = doc.at("name").get<std::string>();
     forest.crs = doc.value("crs", "planar") == "wgs84" ? solver::Crs::wgs84 : solver::Crs::planar;
-    forest.base = bench_coord(doc.at("base"));
+    forest.bases.front().at = bench_coord(doc.at("base"));
     forest.rounds = doc.at("rounds").get<int>();
     if (doc.contains("uav")) {
         const nlohmann::json& uav = doc["uav"];

@@ -34,7 +34,7 @@ inline solver::Forest random_forest(const RandomForestSpec& spec, std::uint64_t 
         if (spec.crs == solver::Crs::wgs84) return solver::Coord{lon0 + u * deg_lon, lat0 + v * deg_lat};
         return solver::Coord{u * spec.side_km, v * spec.side_km};
     };
-    forest.base = spec.crs == solver::Crs::wgs84 ? solver::Coord{lon0, lat0} : solver::Coord{0, 0};
+    forest.bases.front().at = spec.crs == solver::Crs::wgs84 ? solver::Coord{lon0, lat0} : solver::Coord{0, 0};
     for (int i = 0; i < spec.high; ++i)
         forest.points.push_back({"H" + std::to_string(i + 1), solver::Level::high, draw()});
     for (int i = 0; i < spec.low; ++i)
