@@ -208,7 +208,7 @@ class SubsetSolver {
                     if (sub == 0) break;
                 }
             }
-            round.sorties.push_back(Sortie{sortie_stops(sortie), 0});
+            round.sorties.emplace_back().stops = sortie_stops(sortie);
             mask ^= sortie;
         }
         return round;

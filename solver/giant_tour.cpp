@@ -15,7 +15,7 @@ Plan decode(const Instance& instance, const RoundOrders& orders) {
     for (const auto& order : orders) {
         Round round;
         for (auto& stops : split_round(instance, order).sorties)
-            round.sorties.push_back(Sortie{std::move(stops), 0});
+            round.sorties.emplace_back().stops = std::move(stops);
         plan.rounds.push_back(std::move(round));
     }
     evaluate(instance, plan);

@@ -1,6 +1,7 @@
 #include "solver/instance.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "solver/geometry.h"
 #include "solver/reachability.h"
@@ -38,6 +39,8 @@ Instance::Instance(const Forest& forest)
         }
     }
 
+    at_ = std::move(at);
+    has_zones_ = !forest.no_fly.empty();
     limits_bind_ = uav_.max_sortie_km.has_value() ||
                    (uav_.max_leg_km.has_value() && n > 1 && !leg_ok(*std::max_element(km_.begin(), km_.end())));
 }

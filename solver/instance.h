@@ -51,6 +51,9 @@ class Instance {
     const std::optional<double>& round_minutes() const { return round_minutes_; }
     // More than one UAV or a round window (solver::needs_fleet_planner of the forest).
     bool needs_fleet_planner() const { return needs_fleet_planner_; }
+    // Where a node lies, in the forest's coordinates.
+    const Coord& at(int node) const { return at_[static_cast<std::size_t>(node)]; }
+    bool has_zones() const { return has_zones_; }
     // The zone corners a flight from `from` to `to` passes, in flying order and in the
     // forest's coordinates; empty when the straight leg is clear.
     std::vector<Coord> detour(int from, int to) const;
@@ -79,6 +82,8 @@ class Instance {
     std::vector<int> uavs_;
     std::optional<double> round_minutes_;
     bool needs_fleet_planner_ = false;
+    std::vector<Coord> at_;
+    bool has_zones_ = false;
 };
 
 }  // namespace lookout::solver

@@ -126,6 +126,23 @@ std::vector<std::string> check_feasible(const Instance& instance, const Plan& pl
     return problems;
 }
 
+void with_paths(const Instance& instance, Plan& plan) {
+    if (!instance.has_zones()) return;
+    for (Round& round : plan.rounds) {
+        for (Sortie& sortie : round.sorties) {
+            const int home = instance.base_node(sortie.base);
+            sortie.path.assign(1, instance.at(home));
+            int prev = home;
+            for (std::size_t i = 0; i <= sortie.stops.size(); ++i) {
+                const int next = i < sortie.stops.size() ? sortie.stops[i] : home;
+                for (const Coord& corner : instance.detour(prev, next)) sortie.path.push_back(corner);
+                sortie.path.push_back(instance.at(next));
+                prev = next;
+            }
+        }
+    }
+}
+
 std::optional<double> flight_minutes(double km, const UavLimits& uav) {
     if (!uav.speed_kmh) return std::nullopt;
     return km / *uav.speed_kmh * 60.0;

@@ -16,6 +16,10 @@ struct Sortie {
     double km = 0;
     int base = 0;
     int uav = 1;
+    // The flown polyline in the forest's coordinates: base, every stop in order with the
+    // zone corners between them, base. solve() fills it where the forest has no-fly zones
+    // (see with_paths); empty means straight legs between the stops.
+    std::vector<Coord> path;
 };
 
 struct Round {
@@ -51,6 +55,10 @@ void evaluate(const Instance& instance, Plan& plan);
 // and sortie limits, round windows, distances that differ from the recomputed ones.
 // Empty when the plan is feasible.
 std::vector<std::string> check_feasible(const Instance& instance, const Plan& plan);
+
+// Fills every sortie's path from the instance's detours (only where the forest has no-fly
+// zones; otherwise paths stay empty).
+void with_paths(const Instance& instance, Plan& plan);
 
 // Flight time in minutes for a distance, when the UAV speed is known.
 std::optional<double> flight_minutes(double km, const UavLimits& uav);

@@ -93,6 +93,7 @@ SolveResult solve(const Instance& instance, const SolveOptions& options) {
     SolveResult result = run_algorithm(instance, options);
     // exact certifies its own plan; a stopped run is not worth a proof.
     if (options.certify && options.algorithm != Algorithm::exact && !result.stopped) certify(instance, options, result);
+    with_paths(instance, result.plan);
     return result;
 }
 

@@ -41,7 +41,7 @@ inline solver::Plan simple_plan(const solver::Forest& forest) {
         for (int node = 1; node <= instance.point_count(); ++node)
             if (instance.is_high(node) || (node - 1) % forest.rounds == r) order.push_back(node);
         solver::Round& round = plan.rounds.emplace_back();
-        for (auto& stops : solver::split_round(instance, order).sorties) round.sorties.push_back({stops, 0});
+        for (auto& stops : solver::split_round(instance, order).sorties) round.sorties.emplace_back().stops = stops;
     }
     solver::evaluate(instance, plan);
     return plan;
