@@ -67,8 +67,7 @@ ForestId ForestStore::create(const solver::Forest& forest) {
         try {
             point_insert.run();
         } catch (const Conflict&) {
-            throw Conflict("duplicate point name '" + forest.points[i].name + "'",
-                           "/points/" + std::to_string(i) + "/name");
+            throw DuplicatePointName("duplicate point name '" + forest.points[i].name + "'", forest.points[i].name, i);
         }
     }
     transaction.commit();
@@ -203,8 +202,8 @@ PointId ForestStore::add_point(ForestId forest, const solver::Point& point) {
     try {
         insert.run();
     } catch (const Conflict&) {
-        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a point named '" + point.name + "'",
-                       "/name");
+        throw DuplicatePointName(
+            "forest " + std::to_string(raw(forest)) + " already has a point named '" + point.name + "'", point.name);
     }
     const auto id = PointId{connection_.last_insert_rowid()};
     transaction.commit();
@@ -244,8 +243,8 @@ void ForestStore::update_point(ForestId forest, PointId point, const solver::Poi
     try {
         update.run();
     } catch (const Conflict&) {
-        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a point named '" + value.name + "'",
-                       "/name");
+        throw DuplicatePointName(
+            "forest " + std::to_string(raw(forest)) + " already has a point named '" + value.name + "'", value.name);
     }
     if (connection_.changes() != 1)
         throw NotFound("point " + std::to_string(raw(point)) + " of forest " + std::to_string(raw(forest)));

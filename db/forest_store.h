@@ -48,9 +48,24 @@ struct ForestSummary {
     std::string updated_at;
 };
 
+// A point name the forest already has. index: the point's position in the forest given
+// to ForestStore::create (unset for a single point's write), so that the caller can
+// name the field it came from.
+class DuplicatePointName : public Conflict {
+  public:
+    DuplicatePointName(const std::string& message, std::string name, std::optional<std::size_t> index = {})
+        : Conflict(message), name_(std::move(name)), index_(index) {}
+    const std::string& name() const noexcept { return name_; }
+    const std::optional<std::size_t>& index() const noexcept { return index_; }
+
+  private:
+    std::string name_;
+    std::optional<std::size_t> index_;
+};
+
 // Reads and writes through one Connection (so one thread). Each write runs in its own
 // Transaction, which nests as a savepoint inside the caller's when there is one.
-// Unknown ids throw NotFound, duplicate point names Conflict (pointer set).
+// Unknown ids throw NotFound, duplicate point names DuplicatePointName.
 class ForestStore {
   public:
     explicit ForestStore(Connection& connection) : connection_(connection) {}

@@ -46,15 +46,9 @@ class NotFound : public std::runtime_error {
 };
 
 // The write contradicts the stored state: a duplicate name, a delete while a plan runs.
-// pointer is the JSON pointer of the offending request field when there is one.
 class Conflict : public std::runtime_error {
   public:
-    explicit Conflict(const std::string& message, std::string pointer = {})
-        : std::runtime_error(message), pointer_(std::move(pointer)) {}
-    const std::string& pointer() const noexcept { return pointer_; }
-
-  private:
-    std::string pointer_;
+    using std::runtime_error::runtime_error;
 };
 
 // How a Connection opens its file.

@@ -16,12 +16,10 @@
 #include "db/job_store.h"
 #include "db/migrations.h"
 #include "server/build_info.h"
-#include "server/http/error_mapping.h"
 #include "server/http/errors.h"
 #include "server/http/http_server.h"
-#include "server/http/http_support.h"
 #include "server/jobs/job_queue.h"
-#include "server/http/request_guard.h"
+#include "server/http/request_pipeline.h"
 #include "server/routes.h"
 #include "server/http/thread_connections.h"
 #include "server/plan_cache.h"
@@ -40,30 +38,9 @@ constexpr std::size_t kPlanCacheBytes = 64 * 1024 * 1024;
 // connects wait for SYN retransmissions.
 constexpr int kListenBacklog = 1024;
 
-// When the request on this thread reached routing; httplib serves a request on one
-// thread from routing to logging, so a thread-local is enough to time it.
-thread_local Clock::time_point request_started;
-thread_local bool request_timed = false;
-
 std::string lease_owner() {
     std::random_device entropy;
     return "pid" + std::to_string(::getpid()) + "-" + std::to_string(entropy());
-}
-
-// The decoded path as one log line: control bytes (a %0A in the URL) escaped.
-std::string printable(const std::string& text) {
-    std::string out;
-    for (unsigned char c : text) {
-        if (c < 0x20 || c == 0x7f) {
-            static const char* hex = "0123456789abcdef";
-            out += "\\x";
-            out += hex[c >> 4];
-            out += hex[c & 15];
-        } else {
-            out += static_cast<char>(c);
-        }
-    }
-    return out;
 }
 
 }  // namespace
@@ -118,40 +95,15 @@ void App::release_lock(bool remove_lock_file) {
 }
 
 void App::configure_http() {
-    auto& http = *http_;
     // Timeouts and keep-alive are HttpServer's (ConnectionLimits, set in start()), whose
-    // connection loop replaces httplib's; these two only feed the Keep-Alive header
-    // httplib writes, so that it tells clients the truth.
-    http.set_keep_alive_timeout(config_.keep_alive_timeout_s);
-    http.set_keep_alive_max_count(ConnectionLimits{}.max_requests);
-    http.set_payload_max_length(config_.max_body_bytes);
-
-    // The API key and the body's framing and size are checked on the headers, before
-    // httplib reads a body (httplib 0.11.4 lets chunked bodies slip past the payload limit,
-    // compressed ones can expand without bound). A client that waits for
-    // "100 Continue" is refused before it sends the body at all.
-    auto guard = std::make_shared<const RequestGuard>(RequestGuard{config_.max_body_bytes, config_.api_keys});
-    http.set_expect_100_continue_handler([guard](const httplib::Request& request, httplib::Response& response) {
-        request_started = Clock::now();
-        request_timed = true;
-        return refuse_before_body(request, response, *guard) ? response.status : 100;
-    });
-    http.set_pre_routing_handler([guard](const httplib::Request& request, httplib::Response& response) {
-        if (!request_timed) request_started = Clock::now();
-        request_timed = true;
-        return refuse_before_body(request, response, *guard) ? httplib::Server::HandlerResponse::Handled
-                                                             : httplib::Server::HandlerResponse::Unhandled;
-    });
-    install_error_mapping(http, config_.max_body_bytes);
-    http.set_logger([](const httplib::Request& request, const httplib::Response& response) {
-        const double ms =
-            request_timed ? std::chrono::duration<double, std::milli>(Clock::now() - request_started).count() : 0.0;
-        request_timed = false;
-        spdlog::info("{} {} {} {:.1f}ms", request.method, printable(request.path), response.status, ms);
-    });
-    register_routes(http, *context_);
-    register_view_routes(http, *context_, ViewOptions{config_.cors_origins});
-    register_ogc_routes(http, *context_);
+    // connection loop replaces httplib's; the pipeline's two only feed the Keep-Alive
+    // header httplib writes, so that it tells clients the truth.
+    install_request_pipeline(*http_, PipelineSettings{RequestGuard{config_.max_body_bytes, config_.api_keys},
+                                                      config_.keep_alive_timeout_s, ConnectionLimits{}.max_requests});
+    Router router(*http_);
+    register_routes(router, *context_);
+    register_view_routes(router, *context_, ViewOptions{config_.cors_origins});
+    register_ogc_routes(router, *context_);
 }
 
 void App::start() {

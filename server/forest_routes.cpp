@@ -5,6 +5,7 @@
 #include "db/forest_store.h"
 #include "server/config.h"
 #include "server/documents.h"
+#include "server/http/errors.h"
 #include "server/plan_cache.h"
 #include "server/route_handlers.h"
 #include "server/http/thread_connections.h"
@@ -16,7 +17,7 @@ constexpr const char* kGeoJson = "application/geo+json";
 
 std::string forest_path(db::ForestId id) { return "/v1/forests/" + std::to_string(db::raw(id)); }
 
-db::PointId point_id(const httplib::Request& request) { return db::PointId{path_id(request, 2, "point")}; }
+db::PointId point_id(const Request& request) { return db::PointId{path_id(request, 2, "point")}; }
 
 // check_plannable over the forest after a change to points[index]; its pointers into
 // the changed point are rewritten to point into the request body ("/points/3/x" -> "/x").
@@ -46,6 +47,17 @@ void check_point_against(const solver::Forest& settings, const solver::Point& po
 }
 
 // The point-count limit, for a forest about to get one point more.
+// Runs a store write; a duplicate point name becomes a 409 naming the request's field:
+// "<points>/<index>/name" for a whole forest (points = "/points/"), "/name" for one point.
+template <typename Write>
+auto name_conflicts_at(const std::string& points, Write write) {
+    try {
+        return write();
+    } catch (const db::DuplicatePointName& e) {
+        throw FieldConflict(e.what(), e.index() ? points + std::to_string(*e.index()) + "/name" : "/name");
+    }
+}
+
 void require_room(db::ForestStore& store, db::ForestId id, const api::InputLimits& limits) {
     const auto count = static_cast<std::size_t>(store.count_points(id));
     if (count + 1 > limits.max_points)
@@ -71,7 +83,7 @@ void apply(solver::Point& point, const api::PointPatch& patch) {
 
 }  // namespace
 
-void list_forests(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void list_forests(RouteContext& context, const Request& request, Response& response) {
     const int limit = query_limit(request);
     const auto cursor = query_cursor(request);
     const auto page = db::ForestStore(context.connections.get()).list(limit, cursor);
@@ -80,7 +92,7 @@ void list_forests(RouteContext& context, const httplib::Request& request, httpli
     send_json(response, 200, page_document(std::move(items), page.next_cursor));
 }
 
-void create_forest(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void create_forest(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", kGeoJson});
     const solver::Forest forest = media_type(request) == kGeoJson
                                       ? api::parse_forest_geojson(request.body, context.config.input)
@@ -88,14 +100,14 @@ void create_forest(RouteContext& context, const httplib::Request& request, httpl
     auto& connection = context.connections.get();
     db::ForestStore store(connection);
     db::Transaction transaction(connection);
-    const db::ForestId id = store.create(forest);
+    const db::ForestId id = name_conflicts_at("/points/", [&] { return store.create(forest); });
     const auto stored = store.get(id);
     transaction.commit();
     response.set_header("Location", forest_path(id));
     send_json(response, 201, forest_document(stored));
 }
 
-void get_forest(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void get_forest(RouteContext& context, const Request& request, Response& response) {
     send_json(response, 200, forest_document(db::ForestStore(context.connections.get()).get(forest_id(request))));
 }
 
@@ -103,7 +115,7 @@ void get_forest(RouteContext& context, const httplib::Request& request, httplib:
 // waits for it), then again inside the transaction against what is stored by then,
 // cheaply: one row of settings and the point itself, except a PATCH of the UAV limits,
 // which must see every point.
-void patch_forest(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void patch_forest(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto patch = api::parse_forest_patch(request.body, context.config.input);
     const auto id = forest_id(request);
@@ -124,7 +136,7 @@ void patch_forest(RouteContext& context, const httplib::Request& request, httpli
     send_json(response, 200, forest_document(store.get(id)));
 }
 
-void delete_forest(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void delete_forest(RouteContext& context, const Request& request, Response& response) {
     const db::ForestId id = forest_id(request);
     db::ForestStore(context.connections.get()).remove(id);
     // After the commit, so that a GET that read the plan before it cannot put it back.
@@ -132,7 +144,7 @@ void delete_forest(RouteContext& context, const httplib::Request& request, httpl
     response.status = 204;
 }
 
-void list_points(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void list_points(RouteContext& context, const Request& request, Response& response) {
     auto& connection = context.connections.get();
     db::ForestStore store(connection);
     const auto stored = store.get(forest_id(request));
@@ -142,7 +154,7 @@ void list_points(RouteContext& context, const httplib::Request& request, httplib
     send_json(response, 200, {{"items", std::move(items)}});
 }
 
-void create_point(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void create_point(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json"});
     const auto id = forest_id(request);
     auto& connection = context.connections.get();
@@ -155,14 +167,14 @@ void create_point(RouteContext& context, const httplib::Request& request, httpli
     const solver::Forest settings = store.get_settings(id).forest;
     if (!(settings == before)) check_point_against(settings, point, context.config.input);
     require_room(store, id, context.config.input);
-    const auto pid = store.add_point(id, point);
+    const auto pid = name_conflicts_at("", [&] { return store.add_point(id, point); });
     const auto stored = store.get_point(id, pid);
     transaction.commit();
     response.set_header("Location", forest_path(id) + "/points/" + std::to_string(db::raw(pid)));
     send_json(response, 201, point_document(stored, api::frame_of(settings)));
 }
 
-void get_point(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void get_point(RouteContext& context, const Request& request, Response& response) {
     auto& connection = context.connections.get();
     db::ForestStore store(connection);
     const auto id = forest_id(request);
@@ -170,7 +182,7 @@ void get_point(RouteContext& context, const httplib::Request& request, httplib::
     send_json(response, 200, point_document(store.get_point(id, point_id(request)), api::frame_of(forest.forest)));
 }
 
-void patch_point(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void patch_point(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto id = forest_id(request);
     const auto pid = point_id(request);
@@ -187,18 +199,18 @@ void patch_point(RouteContext& context, const httplib::Request& request, httplib
     solver::Point current = store.get_point(id, pid).point;
     apply(current, patch);
     if (!(settings == before && current == point)) check_point_against(settings, current, context.config.input);
-    store.update_point(id, pid, current);
+    name_conflicts_at("", [&] { store.update_point(id, pid, current); });
     const auto updated = store.get_point(id, pid);
     transaction.commit();
     send_json(response, 200, point_document(updated, api::frame_of(settings)));
 }
 
-void delete_point(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void delete_point(RouteContext& context, const Request& request, Response& response) {
     db::ForestStore(context.connections.get()).remove_point(forest_id(request), point_id(request));
     response.status = 204;
 }
 
-void forest_geojson(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void forest_geojson(RouteContext& context, const Request& request, Response& response) {
     const auto stored = db::ForestStore(context.connections.get()).get(forest_id(request));
     nlohmann::json collection = api::forest_to_geojson(stored.forest);
     collection["id"] = db::raw(stored.id);

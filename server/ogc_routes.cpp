@@ -12,6 +12,7 @@
 #include "api/plan_json.h"
 #include "db/forest_store.h"
 #include "db/job_store.h"
+#include "server/http/http_support.h"
 #include "server/http/thread_connections.h"
 
 namespace lookout::server {
@@ -21,18 +22,18 @@ using nlohmann::json;
 constexpr const char* kGeoJson = "application/geo+json";
 constexpr int kPage = 500;
 
-std::string base_url(const httplib::Request& request) {
+std::string base_url(const Request& request) {
     const std::string host = request.get_header_value("Host");
     return "http://" + (host.empty() ? std::string("127.0.0.1") : host) + "/ogc";
 }
 
-std::string collection_of(const httplib::Request& request) {
-    const std::string name = request.matches[1];
+std::string collection_of(const Request& request) {
+    const std::string name = request.path_capture(1);
     if (!api::is_ogc_collection(name)) throw db::NotFound("collection '" + name + "' (forests, points, plans, sorties)");
     return name;
 }
 
-std::optional<std::string> parameter(const httplib::Request& request, const char* name) {
+std::optional<std::string> parameter(const Request& request, const char* name) {
     if (!request.has_param(name)) return std::nullopt;
     return request.get_param_value(name);
 }
@@ -108,36 +109,36 @@ api::OgcCrsList offered_crs(RouteContext& context) {
     return api::ogc_crs_list(names);
 }
 
-api::OgcQuery query_of(RouteContext& context, const httplib::Request& request) {
+api::OgcQuery query_of(RouteContext& context, const Request& request) {
     return api::parse_ogc_query({parameter(request, "limit"), parameter(request, "offset"), parameter(request, "bbox"),
                                  parameter(request, "crs"), parameter(request, "bbox-crs")},
                                 offered_crs(context));
 }
 
-void send_features(httplib::Response& response, const json& body, const api::OgcQuery& query) {
+void send_features(Response& response, const json& body, const api::OgcQuery& query) {
     response.set_header("Content-Crs", "<" + query.crs + ">");
     send_json(response, 200, body, kGeoJson);
 }
 
-void landing(RouteContext&, const httplib::Request& request, httplib::Response& response) {
+void landing(RouteContext&, const Request& request, Response& response) {
     const std::string base = base_url(request);
     send_json(response, 200, api::ogc_landing_page(base, base.substr(0, base.size() - 4) + "/openapi.yaml"));
 }
 
-void conformance(RouteContext&, const httplib::Request&, httplib::Response& response) {
+void conformance(RouteContext&, const Request&, Response& response) {
     send_json(response, 200, api::ogc_conformance());
 }
 
-void collections(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void collections(RouteContext& context, const Request& request, Response& response) {
     send_json(response, 200, api::ogc_collections(base_url(request), offered_crs(context)));
 }
 
-void collection(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void collection(RouteContext& context, const Request& request, Response& response) {
     const std::string name = collection_of(request);
     send_json(response, 200, api::ogc_collection(base_url(request), name, offered_crs(context)));
 }
 
-void items(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void items(RouteContext& context, const Request& request, Response& response) {
     const std::string name = collection_of(request);
     const api::OgcQuery query = query_of(context, request);
     std::vector<json> features = gather(context, name);
@@ -148,7 +149,7 @@ void items(RouteContext& context, const httplib::Request& request, httplib::Resp
     send_features(response, page, query);
 }
 
-void item(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void item(RouteContext& context, const Request& request, Response& response) {
     const std::string name = collection_of(request);
     const std::int64_t id = path_id(request, 2, "feature");
     const api::OgcQuery query = query_of(context, request);
@@ -185,10 +186,10 @@ std::vector<RouteInfo> ogc_route_table() {
     return table;
 }
 
-void register_ogc_routes(httplib::Server& server, RouteContext& context) {
+void register_ogc_routes(Router& router, RouteContext& context) {
     for (const auto& route : kOgcRoutes)
-        server.Get(route.pattern, [&context, handler = route.handler](const httplib::Request& request,
-                                                                      httplib::Response& response) {
+        router.add("GET", route.pattern, [&context, handler = route.handler](const Request& request,
+                                                                      Response& response) {
             handler(context, request, response);
         });
 }

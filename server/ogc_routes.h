@@ -4,13 +4,12 @@
 
 #include <vector>
 
-#include "server/http/http_support.h"  // first: it includes Eigen before httplib
 #include "server/routes.h"
 
 namespace lookout::server {
 
 // The routes register_ogc_routes adds, as openapi.yaml spells them.
 std::vector<RouteInfo> ogc_route_table();
-void register_ogc_routes(httplib::Server& server, RouteContext& context);
+void register_ogc_routes(Router& router, RouteContext& context);
 
 }  // namespace lookout::server

@@ -29,12 +29,12 @@ constexpr std::size_t kMaxIdempotencyKey = 200;
 // api::parse_plan_request unchanged and an idempotent retry compares equal.
 std::string options_json(const api::PlanRequest& request) { return api::to_json(request).dump(); }
 
-void send_job(httplib::Response& response, int status, const db::Job& job) {
+void send_job(Response& response, int status, const db::Job& job) {
     send_text(response, status, job_document(job), "application/json");
 }
 
 // A printable ASCII token of at most kMaxIdempotencyKey characters, or nothing.
-std::optional<std::string> idempotency_key(const httplib::Request& request) {
+std::optional<std::string> idempotency_key(const Request& request) {
     if (!request.has_header("Idempotency-Key")) return std::nullopt;
     std::string key = request.get_header_value("Idempotency-Key");
     const bool printable = std::all_of(key.begin(), key.end(), [](unsigned char c) { return c > 0x20 && c < 0x7f; });
@@ -44,7 +44,7 @@ std::optional<std::string> idempotency_key(const httplib::Request& request) {
     return key;
 }
 
-std::optional<db::JobStatus> query_status(const httplib::Request& request) {
+std::optional<db::JobStatus> query_status(const Request& request) {
     if (!request.has_param("status")) return std::nullopt;
     const auto status = db::parse_job_status(request.get_param_value("status"));
     if (!status)
@@ -54,8 +54,8 @@ std::optional<db::JobStatus> query_status(const httplib::Request& request) {
 }
 
 void send_plan_page(RouteContext& context,
-                    const httplib::Request& request,
-                    httplib::Response& response,
+                    const Request& request,
+                    Response& response,
                     std::optional<db::ForestId> forest) {
     db::JobFilter filter;
     filter.forest_id = forest;
@@ -81,7 +81,7 @@ void require_exact_size(const solver::Forest& forest) {
 
 }  // namespace
 
-void create_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void create_plan(RouteContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
     if (!request.body.empty()) require_media_type(request, {"application/json"});
     const api::PlanRequest plan_request = api::parse_plan_request(request.body, context.config.plan);
@@ -129,14 +129,14 @@ void create_plan(RouteContext& context, const httplib::Request& request, httplib
     send_job(response, 202, job);
 }
 
-void list_forest_plans(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void list_forest_plans(RouteContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
     if (!db::ForestStore(context.connections.get()).exists(id))
         throw db::NotFound("forest " + std::to_string(db::raw(id)));
     send_plan_page(context, request, response, id);
 }
 
-void list_plans(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void list_plans(RouteContext& context, const Request& request, Response& response) {
     const auto forest = query_integer(request, "forest_id");
     send_plan_page(context, request, response,
                    forest ? std::optional<db::ForestId>(db::ForestId{*forest}) : std::nullopt);
@@ -144,7 +144,7 @@ void list_plans(RouteContext& context, const httplib::Request& request, httplib:
 
 // A finished plan never changes: its document is served from the cache when it is there,
 // with an ETag, and as 304 to a client that has it.
-void get_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void get_plan(RouteContext& context, const Request& request, Response& response) {
     const db::JobId id = plan_id(request);
     if (context.plans)
         if (const auto cached = context.plans->find(id)) {
@@ -165,7 +165,7 @@ void get_plan(RouteContext& context, const httplib::Request& request, httplib::R
     send_immutable(request, response, document->body, "application/json", document->etag);
 }
 
-void cancel_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void cancel_plan(RouteContext& context, const Request& request, Response& response) {
     const auto id = plan_id(request);
     auto& connection = context.connections.get();
     const db::CancelResult result = context.queue.cancel(connection, id);
@@ -189,7 +189,7 @@ void cancel_plan(RouteContext& context, const httplib::Request& request, httplib
                                                                : "finished (" + std::string(db::to_string(job.status)) + ")"));
 }
 
-void plan_geojson(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void plan_geojson(RouteContext& context, const Request& request, Response& response) {
     api::GeoLayer layer = api::GeoLayer::all;
     if (request.has_param("layer")) {
         const std::string name = request.get_param_value("layer");
@@ -210,7 +210,7 @@ void plan_geojson(RouteContext& context, const httplib::Request& request, httpli
     send_immutable(request, response, std::move(body), "application/geo+json", etag);
 }
 
-void plan_convergence(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void plan_convergence(RouteContext& context, const Request& request, Response& response) {
     const auto id = plan_id(request);
     db::JobStore jobs(context.connections.get());
     const db::Job job = jobs.get(id);

@@ -7,25 +7,25 @@
 namespace lookout::server {
 
 // forest_routes.cpp
-void list_forests(RouteContext&, const httplib::Request&, httplib::Response&);
-void create_forest(RouteContext&, const httplib::Request&, httplib::Response&);
-void get_forest(RouteContext&, const httplib::Request&, httplib::Response&);
-void patch_forest(RouteContext&, const httplib::Request&, httplib::Response&);
-void delete_forest(RouteContext&, const httplib::Request&, httplib::Response&);
-void list_points(RouteContext&, const httplib::Request&, httplib::Response&);
-void create_point(RouteContext&, const httplib::Request&, httplib::Response&);
-void get_point(RouteContext&, const httplib::Request&, httplib::Response&);
-void patch_point(RouteContext&, const httplib::Request&, httplib::Response&);
-void delete_point(RouteContext&, const httplib::Request&, httplib::Response&);
-void forest_geojson(RouteContext&, const httplib::Request&, httplib::Response&);
+void list_forests(RouteContext&, const Request&, Response&);
+void create_forest(RouteContext&, const Request&, Response&);
+void get_forest(RouteContext&, const Request&, Response&);
+void patch_forest(RouteContext&, const Request&, Response&);
+void delete_forest(RouteContext&, const Request&, Response&);
+void list_points(RouteContext&, const Request&, Response&);
+void create_point(RouteContext&, const Request&, Response&);
+void get_point(RouteContext&, const Request&, Response&);
+void patch_point(RouteContext&, const Request&, Response&);
+void delete_point(RouteContext&, const Request&, Response&);
+void forest_geojson(RouteContext&, const Request&, Response&);
 
 // plan_routes.cpp
-void create_plan(RouteContext&, const httplib::Request&, httplib::Response&);
-void list_forest_plans(RouteContext&, const httplib::Request&, httplib::Response&);
-void list_plans(RouteContext&, const httplib::Request&, httplib::Response&);
-void get_plan(RouteContext&, const httplib::Request&, httplib::Response&);
-void cancel_plan(RouteContext&, const httplib::Request&, httplib::Response&);
-void plan_geojson(RouteContext&, const httplib::Request&, httplib::Response&);
-void plan_convergence(RouteContext&, const httplib::Request&, httplib::Response&);
+void create_plan(RouteContext&, const Request&, Response&);
+void list_forest_plans(RouteContext&, const Request&, Response&);
+void list_plans(RouteContext&, const Request&, Response&);
+void get_plan(RouteContext&, const Request&, Response&);
+void cancel_plan(RouteContext&, const Request&, Response&);
+void plan_geojson(RouteContext&, const Request&, Response&);
+void plan_convergence(RouteContext&, const Request&, Response&);
 
 }  // namespace lookout::server

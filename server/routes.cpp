@@ -15,7 +15,7 @@
 namespace lookout::server {
 namespace {
 
-void health(RouteContext& context, const httplib::Request&, httplib::Response& response) {
+void health(RouteContext& context, const Request&, Response& response) {
     db::JobStore jobs(context.connections.get());
     send_json(response, 200,
               {{"status", "ok"},
@@ -26,7 +26,7 @@ void health(RouteContext& context, const httplib::Request&, httplib::Response& r
                {"max_queue", context.config.max_queue}});
 }
 
-void openapi(RouteContext&, const httplib::Request&, httplib::Response& response) {
+void openapi(RouteContext&, const Request&, Response& response) {
     send_text(response, 200, std::string(openapi_yaml()), "application/yaml");
 }
 
@@ -75,14 +75,6 @@ std::string to_pattern(const std::string& path) {
     return std::regex_replace(escaped, parameter, R"((\d+))");
 }
 
-void add(httplib::Server& server, const std::string& method, const std::string& pattern, httplib::Server::Handler handler) {
-    if (method == "GET") server.Get(pattern, std::move(handler));
-    else if (method == "POST") server.Post(pattern, std::move(handler));
-    else if (method == "PUT") server.Put(pattern, std::move(handler));
-    else if (method == "PATCH") server.Patch(pattern, std::move(handler));
-    else if (method == "DELETE") server.Delete(pattern, std::move(handler));
-}
-
 }  // namespace
 
 std::vector<RouteInfo> route_table() {
@@ -91,13 +83,13 @@ std::vector<RouteInfo> route_table() {
     return table;
 }
 
-void register_routes(httplib::Server& server, RouteContext& context) {
+void register_routes(Router& router, RouteContext& context) {
     std::map<std::string, std::set<std::string>> methods_of;  // path -> methods
     for (const auto& route : kRoutes) {
-        add(server, route.method, to_pattern(route.path),
-            [&context, handler = route.handler](const httplib::Request& request, httplib::Response& response) {
-                handler(context, request, response);
-            });
+        router.add(route.method, to_pattern(route.path),
+                   [&context, handler = route.handler](const Request& request, Response& response) {
+                       handler(context, request, response);
+                   });
         methods_of[route.path].insert(route.method);
     }
     // A known path with another method is 405 with Allow, not httplib's 404.
@@ -108,9 +100,7 @@ void register_routes(httplib::Server& server, RouteContext& context) {
         if (methods.count("GET")) allow += ", HEAD";
         for (const char* method : kMethods) {
             if (methods.count(method)) continue;
-            add(server, method, to_pattern(path), [allow](const httplib::Request&, httplib::Response&) {
-                throw MethodNotAllowed(allow);
-            });
+            router.add(method, to_pattern(path), [allow](const Request&, Response&) { throw MethodNotAllowed(allow); });
         }
     }
 }

@@ -1,15 +1,11 @@
 #pragma once
-// The REST API v1: the table of routes and their registration on an httplib::Server.
+// The REST API v1: the table of routes and their registration on the transport.
 
 #include <memory>
 #include <string>
 #include <vector>
 
-namespace httplib {
-class Server;
-struct Request;
-struct Response;
-}  // namespace httplib
+#include "server/http/exchange.h"
 
 namespace lookout::server {
 
@@ -29,7 +25,7 @@ struct RouteContext {
 };
 
 // A route's handler.
-using Handler = void (*)(RouteContext&, const httplib::Request&, httplib::Response&);
+using Handler = void (*)(RouteContext&, const Request&, Response&);
 
 // A registered route: method and path as openapi.yaml spells them ("/v1/forests/{id}").
 struct RouteInfo {
@@ -43,6 +39,6 @@ std::vector<RouteInfo> route_table();
 
 // Registers every route, plus a 405 answer (with Allow) for the other methods of each
 // known path. `context` must outlive the server.
-void register_routes(httplib::Server& server, RouteContext& context);
+void register_routes(Router& router, RouteContext& context);
 
 }  // namespace lookout::server

@@ -36,15 +36,15 @@ struct LoadedPlan {
     solver::Plan plan;
 };
 
-LoadedPlan load_plan(RouteContext& context, const httplib::Request& request) {
+LoadedPlan load_plan(RouteContext& context, const Request& request) {
     db::Job job = db::JobStore(context.connections.get()).get(plan_id(request));
     StoredPlan stored = stored_plan(job);
     return {std::move(job), std::move(stored.forest), std::move(stored.plan)};
 }
 
 // A view of a finished plan never changes (ETag, 304); of anything else it may.
-void send_view(const httplib::Request& request,
-               httplib::Response& response,
+void send_view(const Request& request,
+               Response& response,
                const db::Job* plan,
                std::string body,
                const char* content_type) {
@@ -56,14 +56,14 @@ void send_view(const httplib::Request& request,
     send_immutable(request, response, std::move(body), content_type, etag);
 }
 
-void send_picture(const httplib::Request& request, httplib::Response& response, const db::Job* plan, std::string svg) {
+void send_picture(const Request& request, Response& response, const db::Job* plan, std::string svg) {
     response.set_header("Content-Security-Policy", kPicturePolicy);
     response.set_header("X-Content-Type-Options", "nosniff");
     send_view(request, response, plan, std::move(svg), api::kSvgContentType);
 }
 
-void send_download(const httplib::Request& request,
-                   httplib::Response& response,
+void send_download(const Request& request,
+                   Response& response,
                    const db::Job& plan,
                    std::string body,
                    const char* content_type,
@@ -84,7 +84,7 @@ const char* content_type_of(std::string_view name) {
     return "application/octet-stream";
 }
 
-void send_asset(httplib::Response& response, std::string_view name) {
+void send_asset(Response& response, std::string_view name) {
     const auto assets = static_assets();
     const auto it = std::find_if(assets.begin(), assets.end(), [&](const StaticAsset& a) { return a.name == name; });
     if (it == assets.end()) throw NotFound("static file '" + std::string(name) + "'");
@@ -95,21 +95,21 @@ void send_asset(httplib::Response& response, std::string_view name) {
     send_text(response, 200, std::string(it->body), content_type_of(name));
 }
 
-void dashboard(RouteContext&, const httplib::Request&, httplib::Response& response) {
+void dashboard(RouteContext&, const Request&, Response& response) {
     send_asset(response, "index.html");
 }
 
-void static_file(RouteContext&, const httplib::Request& request, httplib::Response& response) {
-    send_asset(response, request.matches[1].str());
+void static_file(RouteContext&, const Request& request, Response& response) {
+    send_asset(response, request.path_capture(1));
 }
 
-void route_svg(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void route_svg(RouteContext& context, const Request& request, Response& response) {
     const LoadedPlan stored = load_plan(context, request);
     send_picture(request, response, &stored.job, api::route_svg(stored.forest, stored.plan));
 }
 
 // Also while the plan runs: the history so far.
-void convergence_svg(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void convergence_svg(RouteContext& context, const Request& request, Response& response) {
     const auto id = plan_id(request);
     db::JobStore jobs(context.connections.get());
     const db::Job job = jobs.get(id);
@@ -118,13 +118,13 @@ void convergence_svg(RouteContext& context, const httplib::Request& request, htt
     send_picture(request, response, &job, api::convergence_svg(jobs.convergence(id), title));
 }
 
-void map_svg(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void map_svg(RouteContext& context, const Request& request, Response& response) {
     const db::StoredForest stored = db::ForestStore(context.connections.get()).get(forest_id(request));
     send_picture(request, response, nullptr, api::forest_svg(stored.forest));
 }
 
 // Every mission option of the query (alt_m, home_alt_m, takeoff_m, speed_ms, firmware, vehicle).
-api::MissionOptions mission_options(const httplib::Request& request) {
+api::MissionOptions mission_options(const Request& request) {
     return api::parse_mission_query([&](const char* name) -> std::optional<std::string> {
         if (!request.has_param(name)) return std::nullopt;
         return request.get_param_value(name);
@@ -132,7 +132,7 @@ api::MissionOptions mission_options(const httplib::Request& request) {
 }
 
 // The round and sortie of the path, checked against the plan: 404 for one it lacks.
-std::pair<int, int> sortie_of(const httplib::Request& request, const LoadedPlan& stored) {
+std::pair<int, int> sortie_of(const Request& request, const LoadedPlan& stored) {
     const std::int64_t round = path_id(request, 2, "round"), sortie = path_id(request, 3, "sortie");
     const std::string where = "round " + std::to_string(round) + " of plan " + std::to_string(db::raw(stored.job.id));
     if (round < 1 || round > static_cast<std::int64_t>(stored.plan.rounds.size())) throw NotFound(where);
@@ -142,7 +142,7 @@ std::pair<int, int> sortie_of(const httplib::Request& request, const LoadedPlan&
     return {static_cast<int>(round), static_cast<int>(sortie)};
 }
 
-void mission_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void mission_plan(RouteContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     if (!geo::has_place_on_earth(stored.forest)) throw api::MissionNeedsWgs84(stored.forest, "A QGroundControl plan");
@@ -151,7 +151,7 @@ void mission_plan(RouteContext& context, const httplib::Request& request, httpli
                   api::kQgcPlanContentType, api::mission_file_name(stored.forest, round, sortie, "plan"));
 }
 
-void mission_waypoints(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void mission_waypoints(RouteContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     if (!geo::has_place_on_earth(stored.forest)) throw api::MissionNeedsWgs84(stored.forest, "A QGC WPL waypoint file");
@@ -160,7 +160,7 @@ void mission_waypoints(RouteContext& context, const httplib::Request& request, h
                   api::kWaypointsContentType, api::mission_file_name(stored.forest, round, sortie, "waypoints"));
 }
 
-void mission_kmz(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void mission_kmz(RouteContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     if (!geo::has_place_on_earth(stored.forest)) throw api::MissionNeedsWgs84(stored.forest, "A DJI WPML mission");
@@ -169,7 +169,7 @@ void mission_kmz(RouteContext& context, const httplib::Request& request, httplib
                   api::mission_file_name(stored.forest, round, sortie, "kmz"));
 }
 
-void route_kml(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void route_kml(RouteContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     const std::string file = api::file_stem(stored.forest) + "-plan" + std::to_string(db::raw(stored.job.id)) + ".kml";
@@ -234,22 +234,22 @@ std::vector<RouteInfo> view_route_table() {
     return table;
 }
 
-void register_view_routes(httplib::Server& server, RouteContext& context, const ViewOptions& options) {
+void register_view_routes(Router& router, RouteContext& context, const ViewOptions& options) {
     for (const auto& route : kViewRoutes) {
-        server.Get(route.pattern, [&context, handler = route.handler](const httplib::Request& request,
-                                                                      httplib::Response& response) {
+        router.add("GET", route.pattern, [&context, handler = route.handler](const Request& request,
+                                                                      Response& response) {
             handler(context, request, response);
         });
-        const auto refuse = [](const httplib::Request&, httplib::Response&) { throw MethodNotAllowed("GET, HEAD"); };
-        server.Post(route.pattern, refuse);
-        server.Put(route.pattern, refuse);
-        server.Patch(route.pattern, refuse);
-        server.Delete(route.pattern, refuse);
+        const auto refuse = [](const Request&, Response&) { throw MethodNotAllowed("GET, HEAD"); };
+        router.add("POST", route.pattern, refuse);
+        router.add("PUT", route.pattern, refuse);
+        router.add("PATCH", route.pattern, refuse);
+        router.add("DELETE", route.pattern, refuse);
     }
 
     auto cors = std::make_shared<const CorsPolicy>(options.cors_origins);
     // Preflight for every path. A plain OPTIONS (no Origin) gets the methods we take.
-    server.Options(R"(.*)", [cors](const httplib::Request& request, httplib::Response& response) {
+    router.add("OPTIONS", R"(.*)", [cors](const Request& request, Response& response) {
         const std::string origin = request.get_header_value("Origin");
         if (!origin.empty() && request.has_header("Access-Control-Request-Method") && !cors->allows(origin)) {
             api::Problem problem = problem_for_status(403);
@@ -269,7 +269,7 @@ void register_view_routes(httplib::Server& server, RouteContext& context, const 
     });
     // After routing and error mapping, just before the headers go out: every answer,
     // a 404 or a problem+json included, carries the CORS headers.
-    server.set_post_routing_handler([cors](const httplib::Request& request, httplib::Response& response) {
+    router.before_every_response([cors](const Request& request, Response& response) {
         if (!cors->enabled()) return;
         for (auto& [name, value] : cors->response_headers(request.get_header_value("Origin")))
             response.set_header(name, value);

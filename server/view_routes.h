@@ -10,10 +10,6 @@
 
 #include "server/routes.h"
 
-namespace httplib {
-class Server;
-}  // namespace httplib
-
 namespace lookout::server {
 
 // Which other web origins may call the API from a browser.
@@ -48,6 +44,6 @@ std::vector<RouteInfo> view_route_table();
 // OPTIONS preflights on every path, and installs the post-routing handler that adds the
 // CORS headers to every response, errors included; so the server must not install a
 // post-routing handler of its own. `context` must outlive the server.
-void register_view_routes(httplib::Server& server, RouteContext& context, const ViewOptions& options);
+void register_view_routes(Router& router, RouteContext& context, const ViewOptions& options);
 
 }  // namespace lookout::server

@@ -1,5 +1,7 @@
 #include "server/http/error_mapping.h"
 
+#include <httplib.h>
+
 #include <spdlog/spdlog.h>
 
 #include "api/mission.h"
@@ -86,10 +88,12 @@ MappedError map_exception(std::exception_ptr error, bool* internal) {
         return plain(404, std::string(e.what()) + " does not exist");
     } catch (const api::SortieNotFound& e) {
         return plain(404, e.what());
-    } catch (const db::Conflict& e) {
+    } catch (const FieldConflict& e) {
         MappedError mapped = plain(409, e.what());
-        if (!e.pointer().empty()) mapped.problem.errors.push_back({e.pointer(), e.what()});
+        mapped.problem.errors.push_back({e.field(), e.what()});
         return mapped;
+    } catch (const db::Conflict& e) {
+        return plain(409, e.what());
     } catch (const db::Error& e) {
         if (e.is_busy()) {
             MappedError mapped = plain(503, "the database is busy; retry shortly");
@@ -139,7 +143,7 @@ MappedError map_exception(std::exception_ptr error, bool* internal) {
     }
 }
 
-void send_problem(httplib::Response& response, const MappedError& error) {
+void send_problem(Response& response, const MappedError& error) {
     response.status = error.problem.status;
     for (const auto& [name, value] : error.headers) response.set_header(name, value);
     // A detail may quote the client's bytes (a header, a JSON token): replace what is
@@ -166,8 +170,9 @@ void install_error_mapping(httplib::Server& server, std::size_t max_body_bytes) 
                 spdlog::error("{} {}: internal error: {}", request.method, request.path, what);
             }
             // A handler may have set headers before throwing; none of them belong here.
-            response.headers.clear();
-            send_problem(response, mapped);
+            Response wrapped(response);
+            wrapped.clear_headers();
+            send_problem(wrapped, mapped);
         } catch (...) {
             send_fallback_problem(response);
         }
@@ -182,7 +187,8 @@ void install_error_mapping(httplib::Server& server, std::size_t max_body_bytes) 
                 api::Problem problem = problem_for_status(response.status);
                 if (response.status == 413 && max_body_bytes > 0)
                     problem.detail = "the request body is larger than " + std::to_string(max_body_bytes) + " bytes";
-                send_problem(response, {problem, {}});
+                Response wrapped(response);
+                send_problem(wrapped, {problem, {}});
             } catch (...) {
                 send_fallback_problem(response);
             }

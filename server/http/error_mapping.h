@@ -10,10 +10,7 @@
 
 #include "api/problem.h"
 
-namespace httplib {
-class Server;
-struct Response;
-}  // namespace httplib
+#include "server/http/exchange.h"
 
 namespace lookout::server {
 
@@ -31,7 +28,7 @@ MappedError map_exception(std::exception_ptr error, bool* internal = nullptr);
 api::Problem problem_for_status(int status);
 
 // Writes the problem as the response (status, headers, problem+json body).
-void send_problem(httplib::Response& response, const MappedError& error);
+void send_problem(Response& response, const MappedError& error);
 
 // Installs the exception handler (map_exception, logging internal errors with spdlog
 // but never sending their text; nothing escapes it) and an error handler that gives

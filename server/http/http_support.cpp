@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <memory>
 
 #include "db/sqlite.h"
 #include "server/http/errors.h"
@@ -23,14 +22,14 @@ std::optional<std::int64_t> parse_int64(std::string_view text) {
 
 }  // namespace
 
-std::int64_t path_id(const httplib::Request& request, std::size_t index, const char* what) {
-    const std::string text = request.matches[static_cast<int>(index)].str();
+std::int64_t path_id(const Request& request, std::size_t index, const char* what) {
+    const std::string text = request.path_capture(index);
     const auto value = parse_int64(text);
     if (!value) throw NotFound(std::string(what) + " " + text);
     return *value;
 }
 
-std::optional<std::int64_t> query_integer(const httplib::Request& request, const char* name) {
+std::optional<std::int64_t> query_integer(const Request& request, const char* name) {
     if (!request.has_param(name)) return std::nullopt;
     const auto value = parse_int64(request.get_param_value(name));
     if (!value || *value < 0)
@@ -38,7 +37,7 @@ std::optional<std::int64_t> query_integer(const httplib::Request& request, const
     return value;
 }
 
-int query_limit(const httplib::Request& request) {
+int query_limit(const Request& request) {
     const auto limit = query_integer(request, "limit");
     if (!limit) return kDefaultLimit;
     if (*limit < 1 || *limit > kMaxLimit)
@@ -46,7 +45,7 @@ int query_limit(const httplib::Request& request) {
     return static_cast<int>(*limit);
 }
 
-std::optional<std::int64_t> query_cursor(const httplib::Request& request) {
+std::optional<std::int64_t> query_cursor(const Request& request) {
     if (!request.has_param("cursor")) return std::nullopt;
     const auto cursor = parse_int64(request.get_param_value("cursor"));
     if (!cursor || *cursor < 0)
@@ -54,7 +53,7 @@ std::optional<std::int64_t> query_cursor(const httplib::Request& request) {
     return cursor;
 }
 
-std::string media_type(const httplib::Request& request) {
+std::string media_type(const Request& request) {
     std::string type = request.get_header_value("Content-Type");
     type = type.substr(0, type.find(';'));
     type.erase(std::remove_if(type.begin(), type.end(), [](unsigned char c) { return std::isspace(c); }), type.end());
@@ -62,7 +61,7 @@ std::string media_type(const httplib::Request& request) {
     return type;
 }
 
-void require_media_type(const httplib::Request& request, std::initializer_list<std::string_view> accepted) {
+void require_media_type(const Request& request, std::initializer_list<std::string_view> accepted) {
     const std::string type = media_type(request);
     if (std::find(accepted.begin(), accepted.end(), type) != accepted.end()) return;
     std::string list;
@@ -71,11 +70,11 @@ void require_media_type(const httplib::Request& request, std::initializer_list<s
                                " is not accepted here; send " + list);
 }
 
-void send_json(httplib::Response& response, int status, const nlohmann::json& body, const char* content_type) {
+void send_json(Response& response, int status, const nlohmann::json& body, const char* content_type) {
     send_text(response, status, body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), content_type);
 }
 
-void send_text(httplib::Response& response, int status, std::string body, const char* content_type) {
+void send_text(Response& response, int status, std::string body, const char* content_type) {
     response.status = status;
     response.set_content(std::move(body), content_type);
 }
@@ -89,7 +88,7 @@ std::string entity_tag(std::string_view body) {
     return tag;
 }
 
-bool none_match(const httplib::Request& request, std::string_view etag) {
+bool none_match(const Request& request, std::string_view etag) {
     if (!request.has_header("If-None-Match")) return false;
     const std::string header = request.get_header_value("If-None-Match");
     std::string_view rest = header;
@@ -105,8 +104,8 @@ bool none_match(const httplib::Request& request, std::string_view etag) {
     return false;
 }
 
-void send_immutable(const httplib::Request& request,
-                    httplib::Response& response,
+void send_immutable(const Request& request,
+                    Response& response,
                     std::string body,
                     const char* content_type,
                     const std::string& etag) {
@@ -118,19 +117,6 @@ void send_immutable(const httplib::Request& request,
         return;
     }
     send_text(response, 200, std::move(body), content_type);
-}
-
-void close_after_response(httplib::Response& response) {
-    auto body = std::make_shared<const std::string>(std::move(response.body));
-    response.body.clear();
-    const std::string type = response.get_header_value("Content-Type");
-    response.headers.erase("Content-Type");  // set_content_provider sets it again
-    response.set_header("Connection", "close");
-    response.set_content_provider(
-        body->size(), type, [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-            sink.write(body->data() + offset, length);
-            return false;  // "failed": httplib ends the keep-alive loop and closes
-        });
 }
 
 }  // namespace lookout::server

@@ -1,9 +1,12 @@
 #include "server/http/request_guard.h"
 
+#include <httplib.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "server/http/error_mapping.h"
@@ -22,6 +25,25 @@ bool all_digits(const std::string& text) {
     return !text.empty() && text.size() <= 19 &&
            std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c); });
 }
+
+// Makes httplib close the connection once the response is written: for answers given
+// before the request body was read, whose unread bytes must not be parsed as the next
+// request. httplib 0.11.4 ignores a "Connection: close" response header; it does close
+// when a content provider fails, so the body is handed to one that writes it all and
+// then reports failure. Call last, after the status, headers and body are set.
+void close_after_response(httplib::Response& response) {
+    auto body = std::make_shared<const std::string>(std::move(response.body));
+    response.body.clear();
+    const std::string type = response.get_header_value("Content-Type");
+    response.headers.erase("Content-Type");  // set_content_provider sets it again
+    response.set_header("Connection", "close");
+    response.set_content_provider(
+        body->size(), type, [body](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+            sink.write(body->data() + offset, length);
+            return false;  // "failed": httplib ends the keep-alive loop and closes
+        });
+}
+
 
 bool announces_body(const httplib::Request& request) {
     return request.has_header("Transfer-Encoding") ||
@@ -194,7 +216,8 @@ bool refuse_before_body(const httplib::Request& request, httplib::Response& resp
         return false;
     } catch (...) {
         const MappedError error = map_exception(std::current_exception());
-        send_problem(response, error);
+        Response wrapped(response);
+        send_problem(wrapped, error);
         // A 400 here is a framing error: what follows on the connection cannot be
         // trusted to start a request (RFC 9112 section 2.2).
         if (announces_body(request) || error.problem.status == 400) close_after_response(response);

@@ -51,9 +51,10 @@ TEST_F(ForestStoreTest, DuplicatePointNameWritesNothing) {
     forest.points.push_back({"L1", solver::Level::low, {7, 8}});
     try {
         store_.create(forest);
-        FAIL() << "expected Conflict";
-    } catch (const Conflict& conflict) {
-        EXPECT_EQ(conflict.pointer(), "/points/3/name");
+        FAIL() << "expected DuplicatePointName";
+    } catch (const DuplicatePointName& conflict) {
+        EXPECT_EQ(conflict.name(), "L1");
+        EXPECT_EQ(conflict.index(), std::optional<std::size_t>{3});
     }
     EXPECT_EQ(count_rows(connection_, "forests"), 0);
     EXPECT_EQ(count_rows(connection_, "points"), 0);

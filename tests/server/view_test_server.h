@@ -42,8 +42,9 @@ class ViewServer {
             config_.db_path, 1, std::chrono::milliseconds(100), std::chrono::milliseconds(30000), "view-test"});
         context_ = std::make_unique<server::RouteContext>(server::RouteContext{config_, *connections_, *queue_, nullptr});
         server::install_error_mapping(http_);
-        server::register_routes(http_, *context_);
-        server::register_view_routes(http_, *context_, {std::move(cors_origins)});
+        server::Router router(http_);
+        server::register_routes(router, *context_);
+        server::register_view_routes(router, *context_, {std::move(cors_origins)});
         port_ = http_.bind_to_any_port("127.0.0.1");
         queue_->start();
         listener_ = std::thread([this] { http_.listen_after_bind(); });

@@ -1,0 +1,59 @@
+#include "server/http/exchange.h"
+
+#include <httplib.h>
+
+#include <stdexcept>
+#include <utility>
+
+namespace lookout::server {
+
+Request::Request(const httplib::Request& raw) : method(raw.method), path(raw.path), body(raw.body), raw_(raw) {}
+
+bool Request::has_header(const char* name) const { return raw_.has_header(name); }
+std::string Request::get_header_value(const char* name) const { return raw_.get_header_value(name); }
+std::size_t Request::get_header_value_count(const char* name) const { return raw_.get_header_value_count(name); }
+bool Request::has_param(const char* name) const { return raw_.has_param(name); }
+std::string Request::get_param_value(const char* name) const { return raw_.get_param_value(name); }
+
+std::string Request::path_capture(std::size_t index) const {
+    if (index >= raw_.matches.size()) return {};
+    return raw_.matches[static_cast<int>(index)].str();
+}
+
+Response::Response(httplib::Response& raw) : status(raw.status), raw_(raw) {}
+
+void Response::set_header(const std::string& name, const std::string& value) { raw_.set_header(name, value); }
+void Response::set_content(std::string body, const char* content_type) {
+    raw_.set_content(std::move(body), content_type);
+}
+void Response::clear_headers() { raw_.headers.clear(); }
+bool Response::has_body() const { return !raw_.body.empty() || raw_.content_provider_; }
+
+namespace {
+
+httplib::Server::Handler to_transport(ExchangeHandler handler) {
+    return [handler = std::move(handler)](const httplib::Request& raw_request, httplib::Response& raw_response) {
+        const Request request(raw_request);
+        Response response(raw_response);
+        handler(request, response);
+    };
+}
+
+}  // namespace
+
+void Router::add(std::string_view method, const std::string& pattern, ExchangeHandler handler) {
+    auto transport = to_transport(std::move(handler));
+    if (method == "GET") server_.Get(pattern, std::move(transport));
+    else if (method == "POST") server_.Post(pattern, std::move(transport));
+    else if (method == "PUT") server_.Put(pattern, std::move(transport));
+    else if (method == "PATCH") server_.Patch(pattern, std::move(transport));
+    else if (method == "DELETE") server_.Delete(pattern, std::move(transport));
+    else if (method == "OPTIONS") server_.Options(pattern, std::move(transport));
+    else throw std::invalid_argument("no such HTTP method: " + std::string(method));
+}
+
+void Router::before_every_response(ExchangeHandler handler) {
+    server_.set_post_routing_handler(to_transport(std::move(handler)));
+}
+
+}  // namespace lookout::server
