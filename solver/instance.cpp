@@ -5,12 +5,13 @@
 
 #include "solver/geometry.h"
 #include "solver/reachability.h"
+#include "solver/zone_routes.h"
 
 namespace lookout::solver {
 
 Instance::Instance(const Forest& forest)
     : rounds_(forest.rounds), uav_(forest.uav), round_minutes_(forest.round_minutes),
-      needs_fleet_planner_(solver::needs_fleet_planner(forest)) {
+      needs_fleet_planner_(solver::needs_fleet_planner(forest)), crs_(forest.crs) {
     // Everything that can make the forest unplannable, before the O(n^2) matrix.
     check_reachable(forest);
 
@@ -30,13 +31,18 @@ Instance::Instance(const Forest& forest)
     nodes_ = n;
     const std::size_t size = at.size();
     stride_ = size;
-    km_.assign(size * size, 0.0);
-    for (std::size_t i = 0; i < size; ++i) {
-        for (std::size_t j = i + 1; j < size; ++j) {
-            const double d = distance_km(forest.crs, at[i], at[j]);
-            km_[i * size + j] = d;
-            km_[j * size + i] = d;
+    if (forest.no_fly.empty()) {
+        km_.assign(size * size, 0.0);
+        for (std::size_t i = 0; i < size; ++i) {
+            for (std::size_t j = i + 1; j < size; ++j) {
+                const double d = distance_km(forest.crs, at[i], at[j]);
+                km_[i * size + j] = d;
+                km_[j * size + i] = d;
+            }
         }
+    } else {
+        zone_distances_ = std::make_shared<const ZoneDistances>(forest, at);
+        km_ = zone_distances_->matrix();
     }
 
     at_ = std::move(at);
@@ -47,6 +53,11 @@ Instance::Instance(const Forest& forest)
 
 bool Instance::leg_ok(double leg_km) const { return leg_within(uav_, leg_km); }
 
-std::vector<Coord> Instance::detour(int, int) const { return {}; }
+std::vector<Coord> Instance::detour(int from, int to) const {
+    if (!zone_distances_ || from == to) return {};
+    return zone_distances_->detour(from, to);
+}
+
+const NoFlyZones* Instance::no_fly() const { return zone_distances_ ? &zone_distances_->router().zones() : nullptr; }
 
 }  // namespace lookout::solver

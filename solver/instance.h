@@ -2,6 +2,7 @@
 // The immutable problem a solver works on: node numbering, distances, limits.
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -12,6 +13,9 @@
 #include "solver/forest.h"
 
 namespace lookout::solver {
+
+class NoFlyZones;
+class ZoneDistances;
 
 // The forest cannot be planned: a point out of reach, a bad parameter, or a forest
 // too large for the chosen algorithm. The message names the point and the limit.
@@ -55,8 +59,13 @@ class Instance {
     const Coord& at(int node) const { return at_[static_cast<std::size_t>(node)]; }
     bool has_zones() const { return has_zones_; }
     // The zone corners a flight from `from` to `to` passes, in flying order and in the
-    // forest's coordinates; empty when the straight leg is clear.
+    // forest's coordinates (copies of Zone::ring corners); empty when the straight leg is
+    // clear. km(from, to) is the length of from -> corners -> to. Rebuilt on each call
+    // from the two nodes' visible corners: O(C^2) for C zone corners.
     std::vector<Coord> detour(int from, int to) const;
+    // The zones in the plane they are judged in; nullptr when the forest has none.
+    const NoFlyZones* no_fly() const;
+    Crs crs() const { return crs_; }
     // Nodes of high- and low-level points, ascending.
     std::span<const int> high() const { return high_; }
     std::span<const int> low() const { return low_; }
@@ -84,6 +93,8 @@ class Instance {
     bool needs_fleet_planner_ = false;
     std::vector<Coord> at_;
     bool has_zones_ = false;
+    Crs crs_ = Crs::planar;
+    std::shared_ptr<const ZoneDistances> zone_distances_;  // immutable, shared by copies
 };
 
 }  // namespace lookout::solver

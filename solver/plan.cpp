@@ -5,6 +5,9 @@
 #include <map>
 #include <utility>
 
+#include "solver/geometry.h"
+#include "solver/no_fly.h"
+
 namespace lookout::solver {
 namespace {
 
@@ -12,6 +15,45 @@ bool close(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, 
 
 std::string where(std::size_t r, std::size_t s) {
     return "round " + std::to_string(r + 1) + " sortie " + std::to_string(s + 1);
+}
+
+// A sortie's flown path, checked the way the validator does: it starts at the base,
+// passes the stops in order (each one a path vertex), ends at the base right after the
+// last, never enters a zone by more than the validator's 1 m, and is as long as the
+// sortie reports.
+void check_path(const Instance& instance, const Sortie& sortie, const std::string& label,
+                std::vector<std::string>& problems) {
+    const int home = instance.base_node(sortie.base);
+    std::vector<Coord> stops{instance.at(home)};
+    for (int node : sortie.stops) stops.push_back(instance.at(node));
+    stops.push_back(instance.at(home));
+    auto matches = [](Coord a, Coord b) { return std::hypot(a.x - b.x, a.y - b.y) <= kValidatorCoordEps; };
+    const std::vector<Coord>& path = sortie.path;
+    if (!matches(path.front(), stops.front())) {
+        problems.push_back(label + " path does not start at its base");
+        return;
+    }
+    const NoFlyZones* zones = instance.no_fly();
+    std::size_t next = 1;
+    double length = 0, since_stop = 0;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+        const double leg = distance_km(instance.crs(), path[i - 1], path[i]);
+        length += leg;
+        since_stop += leg;
+        if (zones)
+            if (const auto zone = zones->zone_entered(path[i - 1], path[i], kValidatorGrazeKm))
+                problems.push_back(label + " path enters no-fly zone '" + zones->name(*zone) +
+                                   "' between path vertices " + std::to_string(i - 1) + " and " + std::to_string(i));
+        if (next < stops.size() && matches(path[i], stops[next])) {
+            ++next;
+            since_stop = 0;
+        }
+    }
+    if (next != stops.size() || since_stop > 1e-9)
+        problems.push_back(label + " path does not pass through its stops in order and end at its base");
+    else if (!close(sortie.km, length))
+        problems.push_back(label + " path is " + std::to_string(length) + " km long, the sortie reports " +
+                           std::to_string(sortie.km));
 }
 
 }  // namespace
@@ -92,6 +134,7 @@ std::vector<std::string> check_feasible(const Instance& instance, const Plan& pl
                     problems.push_back(where(r, s) + " has a leg beyond max_leg_km");
                 prev = next;
             }
+            if (!sortie.path.empty()) check_path(instance, sortie, where(r, s), problems);
             round_km += km;
         }
         if (instance.round_minutes()) {

@@ -52,8 +52,11 @@ void evaluate(const Instance& instance, Plan& plan);
 
 // Every way the plan breaks the model: round count, high points once per round, low
 // points once per day, unknown or base nodes, empty sorties, unknown bases or UAVs, leg
-// and sortie limits, round windows, distances that differ from the recomputed ones.
-// Empty when the plan is feasible.
+// and sortie limits, round windows, distances that differ from the recomputed ones, and
+// where a sortie has a path: one that does not start and end at its base, skips or
+// reorders its stops, enters a no-fly zone or differs in length from the sortie's km.
+// (An empty path means the instance's own legs, detours included.) Empty when the plan
+// is feasible.
 std::vector<std::string> check_feasible(const Instance& instance, const Plan& plan);
 
 // Fills every sortie's path from the instance's detours (only where the forest has no-fly
