@@ -63,13 +63,31 @@ bool on_segment_box(Coord a, Coord b, Coord c) {
            c.y <= std::max(a.y, b.y);
 }
 
-// Closed segments a-b and c-d share at least one point.
-bool segments_meet(Coord a, Coord b, Coord c, Coord d) {
+// Closed segments a-b and c-d share at least one point; with proper_crossings false,
+// only a point that is an end of one of them (a touch or an overlap).
+bool segments_meet(Coord a, Coord b, Coord c, Coord d, bool proper_crossings = true) {
     const int o1 = sign(cross(a, b, c)), o2 = sign(cross(a, b, d));
     const int o3 = sign(cross(c, d, a)), o4 = sign(cross(c, d, b));
-    if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+    if (proper_crossings && o1 * o2 < 0 && o3 * o4 < 0) return true;
     return (o1 == 0 && on_segment_box(a, b, c)) || (o2 == 0 && on_segment_box(a, b, d)) ||
            (o3 == 0 && on_segment_box(c, d, a)) || (o4 == 0 && on_segment_box(c, d, b));
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> meeting_edges(std::span<const Coord> ring, bool proper_crossings) {
+    const std::size_t n = ring.size();
+    auto at = [&](std::size_t i) { return ring[i % n]; };
+    for (std::size_t i = 0; i < n; ++i) {
+        // Neighbours meet at their shared corner; they must not fold back onto each other.
+        const Coord before = at(i + n - 1), corner = at(i), after = at(i + 1);
+        if (cross(before, corner, after) == 0 &&
+            (before.x - corner.x) * (after.x - corner.x) + (before.y - corner.y) * (after.y - corner.y) > 0)
+            return std::pair{(i + n - 1) % n, i};
+        for (std::size_t j = i + 2; j < n; ++j) {
+            if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
+            if (segments_meet(at(i), at(i + 1), at(j), at(j + 1), proper_crossings)) return std::pair{i, j};
+        }
+    }
+    return std::nullopt;
 }
 
 }  // namespace
@@ -83,6 +101,11 @@ ZonePlane::ZonePlane(const Forest& forest)
 Coord ZonePlane::project(Coord at) const {
     if (crs_ == Crs::planar) return at;
     return {kEarthRadiusKm * (at.x - origin_.x) * kDegToRad * cos_lat0_, kEarthRadiusKm * (at.y - origin_.y) * kDegToRad};
+}
+
+Coord ZonePlane::unproject(Coord plane) const {
+    if (crs_ == Crs::planar) return plane;
+    return {origin_.x + plane.x / (kEarthRadiusKm * kDegToRad * cos_lat0_), origin_.y + plane.y / (kEarthRadiusKm * kDegToRad)};
 }
 
 double inside_depth_km(Coord c, std::span<const Coord> ring) {
@@ -123,20 +146,27 @@ double twice_signed_area(std::span<const Coord> ring) {
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> crossing_edges(std::span<const Coord> ring) {
+    return meeting_edges(ring, true);
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> touching_edges(std::span<const Coord> ring) {
+    return meeting_edges(ring, false);
+}
+
+std::vector<Coord> edge_crossings(std::span<const Coord> ring) {
+    std::vector<Coord> points;
     const std::size_t n = ring.size();
-    auto at = [&](std::size_t i) { return ring[i % n]; };
     for (std::size_t i = 0; i < n; ++i) {
-        // Neighbours meet at their shared corner; they must not fold back onto each other.
-        const Coord before = at(i + n - 1), corner = at(i), after = at(i + 1);
-        if (cross(before, corner, after) == 0 &&
-            (before.x - corner.x) * (after.x - corner.x) + (before.y - corner.y) * (after.y - corner.y) > 0)
-            return std::pair{(i + n - 1) % n, i};
         for (std::size_t j = i + 2; j < n; ++j) {
-            if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
-            if (segments_meet(at(i), at(i + 1), at(j), at(j + 1))) return std::pair{i, j};
+            if (i == 0 && j == n - 1) continue;
+            const Coord a = ring[i], b = ring[(i + 1) % n], c = ring[j], d = ring[(j + 1) % n];
+            const double o1 = cross(a, b, c), o2 = cross(a, b, d);
+            if (sign(o1) * sign(o2) >= 0 || sign(cross(c, d, a)) * sign(cross(c, d, b)) >= 0) continue;
+            const double t = o1 / (o1 - o2);  // along c-d
+            points.push_back({c.x + t * (d.x - c.x), c.y + t * (d.y - c.y)});
         }
     }
-    return std::nullopt;
+    return points;
 }
 
 NoFlyZones::NoFlyZones(const ZonePlane& plane, const std::vector<Zone>& zones) : plane_(plane) {

@@ -32,6 +32,8 @@ class ZonePlane {
     ZonePlane(Crs crs, Coord origin);
     explicit ZonePlane(const Forest& forest);
     Coord project(Coord at) const;
+    // The inverse of project.
+    Coord unproject(Coord plane) const;
     Crs crs() const { return crs_; }
 
   private:
@@ -51,6 +53,11 @@ double twice_signed_area(std::span<const Coord> ring);
 // Two edges (indexes of their first corners) that cross, touch or overlap other than
 // neighbours at their shared corner; nullopt when the ring is simple.
 std::optional<std::pair<std::size_t, std::size_t>> crossing_edges(std::span<const Coord> ring);
+// The same without proper crossings: edges that touch (a corner on another edge),
+// overlap, or neighbours that fold back onto each other.
+std::optional<std::pair<std::size_t, std::size_t>> touching_edges(std::span<const Coord> ring);
+// Where two non-neighbouring edges cross properly (a ring that is not simple).
+std::vector<Coord> edge_crossings(std::span<const Coord> ring);
 
 // The zones of a forest, projected into its ZonePlane, with bounding boxes for quick
 // rejection. Queries take the forest's coordinates.

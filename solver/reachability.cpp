@@ -99,15 +99,20 @@ void check_zone_ring(const Forest& forest, std::size_t z) {
         y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
     }
     const double extent = std::max(x1 - x0, y1 - y0);
-    if (std::abs(twice_signed_area(ring)) <= 1e-12 * extent * extent)
+    auto edge = [&](std::size_t i) {
+        return std::to_string(i + 1) + "-" + std::to_string((i + 1) % ring.size() + 1);
+    };
+    if (std::abs(twice_signed_area(ring)) <= 1e-12 * extent * extent) {
+        if (!edge_crossings(ring).empty())
+            throw InfeasibleInstance(label + " is not a simple polygon: its edges cross and its loops cancel out", field);
         throw InfeasibleInstance(label + " has no area (its corners lie on one line)", field);
-    if (const auto crossing = crossing_edges(ring)) {
-        const std::size_t n = ring.size();
-        auto edge = [&](std::size_t i) { return std::to_string(i + 1) + "-" + std::to_string((i + 1) % n + 1); };
-        throw InfeasibleInstance(label + " is not a simple polygon: its edges " + edge(crossing->first) + " and " +
-                                     edge(crossing->second) + " cross or touch",
-                                 field);
     }
+    if (const auto touch = touching_edges(ring))
+        throw InfeasibleInstance(label + " is not a simple polygon: its edges " + edge(touch->first) + " and " +
+                                     edge(touch->second) + " touch or overlap",
+                                 field);
+    // A ring whose edges cross properly is taken as the validator takes it, its interior
+    // by the even-odd rule: the bench kit's own zones include such rings.
 }
 
 void check_zones(const Forest& forest) {
