@@ -2,7 +2,7 @@
 # Smoke run: build/bench/lookout_microbench --benchmark_min_time=0.01
 find_package(benchmark REQUIRED)
 
-add_executable(lookout_microbench microbench.cpp)
+add_executable(lookout_microbench microbench.cpp fleet/zone_distances_bench.cpp)
 target_link_libraries(lookout_microbench PRIVATE lookout::solver nlohmann_json::nlohmann_json
                       benchmark::benchmark lookout_options)
 target_compile_definitions(lookout_microbench PRIVATE

@@ -59,9 +59,11 @@ class Instance {
     const Coord& at(int node) const { return at_[static_cast<std::size_t>(node)]; }
     bool has_zones() const { return has_zones_; }
     // The zone corners a flight from `from` to `to` passes, in flying order and in the
-    // forest's coordinates (copies of Zone::ring corners); empty when the straight leg is
-    // clear. km(from, to) is the length of from -> corners -> to. Rebuilt on each call
-    // from the two nodes' visible corners: O(C^2) for C zone corners.
+    // forest's coordinates (copies of Zone::ring corners; for a ring that crosses itself
+    // also the points where its edges cross); empty when the straight leg is clear.
+    // km(from, to) is the length of from -> corners -> to (infinity, with no corners,
+    // where zones wall one node off from the other). Rebuilt on each call from the two
+    // nodes' visible corners: O(C^2) for C zone corners, microseconds.
     std::vector<Coord> detour(int from, int to) const;
     // The zones in the plane they are judged in; nullptr when the forest has none.
     const NoFlyZones* no_fly() const;
