@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "solver/geometry.h"
 #include "solver/instance.h"
 #include "solver/plan.h"
 
@@ -89,18 +90,97 @@ solver::SolveOptions to_solve_options(const PlanRequest& request) {
     return options;
 }
 
+namespace {
+
+const std::string& point_name(const solver::Forest& forest, int node) {
+    return forest.points[static_cast<std::size_t>(node - 1)].name;
+}
+
+json names_of(const solver::Forest& forest, const solver::Sortie& sortie) {
+    json names = json::array();
+    for (int node : sortie.stops) names.push_back(point_name(forest, node));
+    return names;
+}
+
+// Where a node of the sortie lies: its base for 0 and past the end, else its stop.
+solver::Coord stop_at(const solver::Forest& forest, const solver::Sortie& sortie, std::size_t index) {
+    if (index >= sortie.stops.size()) return forest.bases[static_cast<std::size_t>(sortie.base)].at;
+    return forest.points[static_cast<std::size_t>(sortie.stops[index] - 1)].at;
+}
+
+// Km flown from the base to each stop, along the path where there is one (the detour
+// corners lie between the stops), else along the straight legs.
+std::vector<double> km_to_stops(const solver::Forest& forest, const solver::Sortie& sortie) {
+    std::vector<double> km;
+    km.reserve(sortie.stops.size());
+    const solver::Coord home = forest.bases[static_cast<std::size_t>(sortie.base)].at;
+    double flown = 0;
+    if (sortie.path.empty()) {
+        solver::Coord prev = home;
+        for (std::size_t i = 0; i < sortie.stops.size(); ++i) {
+            const solver::Coord next = stop_at(forest, sortie, i);
+            flown += solver::distance_km(forest.crs, prev, next);
+            km.push_back(flown);
+            prev = next;
+        }
+        return km;
+    }
+    // The stops are path vertices in order; a corner is never taken for the next stop
+    // because the stops are matched one after another.
+    for (std::size_t v = 1; v < sortie.path.size() && km.size() < sortie.stops.size(); ++v) {
+        flown += solver::distance_km(forest.crs, sortie.path[v - 1], sortie.path[v]);
+        if (sortie.path[v] == stop_at(forest, sortie, km.size())) km.push_back(flown);
+    }
+    while (km.size() < sortie.stops.size()) km.push_back(flown);
+    return km;
+}
+
+json path_of(const solver::Sortie& sortie, const CoordFrame& frame) {
+    json path = json::array();
+    for (const solver::Coord& c : sortie.path) path.push_back(json::array({c.x / frame.unit_km, c.y / frame.unit_km}));
+    return path;
+}
+
+// The sortie objects of a fleet forest's round. Each UAV flies its sorties of the round
+// one after another in the listed order, turnaround_min apart, from the round's start.
+json fleet_sorties(const solver::Forest& forest, const solver::Round& round) {
+    const CoordFrame frame = frame_of(forest);
+    std::map<std::pair<int, int>, double> clock;  // (base, uav) -> minutes when it is free again
+    json sorties = json::array();
+    for (const solver::Sortie& sortie : round.sorties) {
+        json entry = {{"base", forest.bases[static_cast<std::size_t>(sortie.base)].name},
+                      {"uav", sortie.uav},
+                      {"points", names_of(forest, sortie)}};
+        if (!forest.no_fly.empty() && !sortie.path.empty()) entry["path"] = path_of(sortie, frame);
+        entry["km"] = sortie.km;
+        if (const auto minutes = solver::flight_minutes(sortie.km, forest.uav)) {
+            entry["minutes"] = *minutes;
+            const auto [at, first] = clock.try_emplace({sortie.base, sortie.uav}, 0.0);
+            if (!first) at->second += forest.uav.turnaround_min.value_or(0);
+            const double start = at->second;
+            json eta = json::array();
+            for (double km : km_to_stops(forest, sortie)) eta.push_back(start + *solver::flight_minutes(km, forest.uav));
+            entry["eta_min"] = std::move(eta);
+            at->second = start + *minutes;
+        }
+        sorties.push_back(std::move(entry));
+    }
+    return sorties;
+}
+
+}  // namespace
+
 json plan_to_json(const solver::Forest& forest, const solver::Plan& plan) {
-    const auto name = [&](int node) -> const std::string& { return forest.points[static_cast<std::size_t>(node - 1)].name; };
+    const bool fleet = solver::has_fleet_fields(forest);
     json rounds = json::array();
     for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
         const solver::Round& round = plan.rounds[r];
         json sorties = json::array(), sortie_km = json::array();
         for (const solver::Sortie& sortie : round.sorties) {
-            json names = json::array();
-            for (int node : sortie.stops) names.push_back(name(node));
-            sorties.push_back(std::move(names));
+            if (!fleet) sorties.push_back(names_of(forest, sortie));
             sortie_km.push_back(sortie.km);
         }
+        if (fleet) sorties = fleet_sorties(forest, round);
         json entry = {{"round", r + 1}, {"distance_km", round.km}, {"sorties", std::move(sorties)},
                       {"sortie_km", std::move(sortie_km)}};
         if (const auto minutes = solver::flight_minutes(round.km, forest.uav)) entry["flight_minutes"] = *minutes;
@@ -119,6 +199,43 @@ json plan_to_json(const solver::Forest& forest, const solver::Plan& plan) {
 
 namespace {
 
+// A sortie object's base (by name), uav and path; its points go through `stops`.
+void read_sortie_object(const json& value, const std::string& pointer, const solver::Forest& forest,
+                        solver::Sortie& sortie, std::vector<FieldError>& errors) {
+    const auto base_name = value.contains("base") && value["base"].is_string() ? value["base"].get<std::string>() : "";
+    std::size_t b = 0;
+    while (b < forest.bases.size() && forest.bases[b].name != base_name) ++b;
+    if (b == forest.bases.size()) {
+        errors.push_back({pointer + "/base", "is not a base of the forest"});
+        return;
+    }
+    sortie.base = static_cast<int>(b);
+    if (value.contains("uav")) {
+        const json& uav = value["uav"];
+        if (!uav.is_number_integer() || uav.get<std::int64_t>() < 1 || uav.get<std::int64_t>() > forest.bases[b].uavs) {
+            errors.push_back({pointer + "/uav", "must be a UAV of base '" + base_name + "': 1 to " +
+                                                    std::to_string(forest.bases[b].uavs)});
+            return;
+        }
+        sortie.uav = static_cast<int>(uav.get<std::int64_t>());
+    }
+    if (!value.contains("path") || value["path"].is_null()) return;
+    const double unit_km = frame_of(forest).unit_km;
+    const json& path = value["path"];
+    if (!path.is_array()) {
+        errors.push_back({pointer + "/path", "must be an array of [x, y] pairs"});
+        return;
+    }
+    for (std::size_t v = 0; v < path.size(); ++v) {
+        const json& pair = path[v];
+        if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number()) {
+            errors.push_back({pointer + "/path/" + std::to_string(v), "must be an [x, y] pair of numbers"});
+            return;
+        }
+        sortie.path.push_back({pair[0].get<double>() * unit_km, pair[1].get<double>() * unit_km});
+    }
+}
+
 // The rounds -> sorties -> point names of a plan document as nodes of the forest; no km.
 solver::Plan plan_stops_from_json(const json& document, const solver::Forest& forest) {
     std::map<std::string, int> node_of;
@@ -132,21 +249,32 @@ solver::Plan plan_stops_from_json(const json& document, const solver::Forest& fo
         solver::Round& round = plan.rounds.emplace_back();
         const std::string pointer = "/rounds/" + std::to_string(r) + "/sorties";
         if (!rounds[r].is_object() || !rounds[r].contains("sorties") || !rounds[r]["sorties"].is_array()) {
-            errors.push_back({pointer, "must be an array of arrays of point names"});
+            errors.push_back({pointer, "must be an array of sorties"});
             continue;
         }
         const json& sorties = rounds[r]["sorties"];
         for (std::size_t s = 0; s < sorties.size(); ++s) {
             solver::Sortie& sortie = round.sorties.emplace_back();
-            if (!sorties[s].is_array()) {
-                errors.push_back({pointer + "/" + std::to_string(s), "must be an array of point names"});
+            std::string at = pointer + "/" + std::to_string(s);
+            const json* names = &sorties[s];
+            if (sorties[s].is_object()) {
+                read_sortie_object(sorties[s], at, forest, sortie, errors);
+                at += "/points";
+                names = sorties[s].contains("points") ? &sorties[s]["points"] : nullptr;
+            } else if (sorties[s].is_array() && forest.bases.size() > 1) {
+                // A list of names is flown from the only base; this forest has several.
+                errors.push_back({at, "must be an object {base, uav, points}: the forest has several bases"});
                 continue;
             }
-            for (std::size_t k = 0; k < sorties[s].size(); ++k) {
-                const json& stop = sorties[s][k];
+            if (!names || !names->is_array()) {
+                errors.push_back({at, "must be an array of point names"});
+                continue;
+            }
+            for (std::size_t k = 0; k < names->size(); ++k) {
+                const json& stop = (*names)[k];
                 const auto it = stop.is_string() ? node_of.find(stop.get<std::string>()) : node_of.end();
                 if (it == node_of.end())
-                    errors.push_back({pointer + "/" + std::to_string(s) + "/" + std::to_string(k), "is not a point of the forest"});
+                    errors.push_back({at + "/" + std::to_string(k), "is not a point of the forest"});
                 else
                     sortie.stops.push_back(it->second);
             }
@@ -162,11 +290,28 @@ double number_at(const json& object, const char* key, const std::string& pointer
     return object[key].get<double>();
 }
 
+// The km of every sortie object of a round; false when one has none.
+bool stored_sortie_km(const json& sorties, solver::Round& round) {
+    for (std::size_t s = 0; s < round.sorties.size(); ++s) {
+        if (!sorties[s].is_object() || !sorties[s].contains("km") || !sorties[s]["km"].is_number()) return false;
+        round.sorties[s].km = sorties[s]["km"].get<double>();
+    }
+    return true;
+}
+
 }  // namespace
 
 solver::Plan plan_from_json(const json& document, const solver::Forest& forest) {
     solver::Plan plan = plan_stops_from_json(document, forest);
-    solver::evaluate(solver::Instance(forest), plan);
+    const solver::Instance instance(forest);
+    solver::evaluate(instance, plan);
+    // Sorties the document gives without a path fly the instance's detours.
+    solver::Plan with_detours = plan;
+    solver::with_paths(instance, with_detours);
+    for (std::size_t r = 0; r < plan.rounds.size(); ++r)
+        for (std::size_t s = 0; s < plan.rounds[r].sorties.size(); ++s)
+            if (plan.rounds[r].sorties[s].path.empty())
+                plan.rounds[r].sorties[s].path = std::move(with_detours.rounds[r].sorties[s].path);
     if (document.contains("proven_optimal") && document["proven_optimal"].is_boolean()) {
         solver::Certificate& certificate = plan.certificate.emplace();
         certificate.proven_optimal = document["proven_optimal"].get<bool>();
@@ -189,6 +334,7 @@ solver::Plan stored_plan_from_json(const json& document, const solver::Forest& f
         solver::Round& round = plan.rounds[r];
         round.km = number_at(rounds[r], "distance_km", pointer);
         const json& sortie_km = rounds[r].contains("sortie_km") ? rounds[r]["sortie_km"] : json();
+        if (!sortie_km.is_array() && stored_sortie_km(rounds[r]["sorties"], round)) continue;
         if (!sortie_km.is_array() || sortie_km.size() != round.sorties.size())
             throw ValidationError(422, "Invalid plan document",
                                   {{pointer + "/sortie_km", "must hold one number per sortie"}});
