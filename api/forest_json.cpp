@@ -46,7 +46,8 @@ std::optional<solver::Point> read_point(FieldReader& reader, const json& value, 
 }
 
 std::optional<solver::UavLimits> read_uav(FieldReader& reader, const json& value, const std::string& pointer) {
-    if (!reader.object(value, pointer, {"max_leg_km", "max_sortie_km", "speed_kmh"})) return std::nullopt;
+    if (!reader.object(value, pointer, {"max_leg_km", "max_sortie_km", "speed_kmh", "turnaround_min"}))
+        return std::nullopt;
     solver::UavLimits uav;
     auto positive = [&](const char* key) -> std::optional<double> {
         auto v = reader.number(value, pointer, key, false);
@@ -59,7 +60,148 @@ std::optional<solver::UavLimits> read_uav(FieldReader& reader, const json& value
     uav.max_leg_km = positive("max_leg_km");
     uav.max_sortie_km = positive("max_sortie_km");
     uav.speed_kmh = positive("speed_kmh");
+    // 0 or more; solver::check_settings refuses a negative one (422).
+    uav.turnaround_min = reader.number(value, pointer, "turnaround_min", false);
     return uav;
+}
+
+// uavs: an integer; below 1 is solver::check_settings's refusal (422), naming the base.
+void read_uavs(FieldReader& reader, const json& object, const std::string& pointer, solver::Base& base) {
+    if (auto uavs = reader.integer(object, pointer, "uavs", false, INT32_MIN, INT32_MAX))
+        base.uavs = static_cast<int>(*uavs);
+}
+
+// `base`: the one base of the forest, named solver::kSingleBaseName.
+std::optional<solver::Base> read_single_base(FieldReader& reader, const json& value, const CoordFrame& frame) {
+    const AxisNames names = axes(frame.crs);
+    if (!reader.object(value, "/base", {names.x, names.y, "uavs", "id"})) return std::nullopt;
+    solver::Base base;
+    read_uavs(reader, value, "/base", base);
+    auto at = read_coord(reader, value, "/base", frame);
+    if (!at) return std::nullopt;
+    base.at = *at;
+    return base;
+}
+
+std::optional<solver::Base> read_base(FieldReader& reader, const json& value, const std::string& pointer,
+                                      const CoordFrame& frame, bool allow_id) {
+    const AxisNames names = axes(frame.crs);
+    if (allow_id ? !reader.object(value, pointer, {"name", names.x, names.y, "uavs", "id"})
+                 : !reader.object(value, pointer, {"name", names.x, names.y, "uavs"}))
+        return std::nullopt;
+    solver::Base base;
+    auto name = reader.string(value, pointer, "name", true);
+    read_uavs(reader, value, pointer, base);
+    auto at = read_coord(reader, value, pointer, frame);
+    if (!name || !at) return std::nullopt;
+    base.name = *name;
+    base.at = *at;
+    return base;
+}
+
+// polygon: [[x, y], ...] in the document's units; a closing vertex equal to the first
+// is dropped (the model's ring has none). Whether it is a simple polygon with an area
+// is solver::check_settings's judgement (422).
+std::optional<std::vector<solver::Coord>> read_ring(FieldReader& reader, const json& value,
+                                                    const std::string& pointer, const CoordFrame& frame) {
+    if (!value.is_array()) {
+        reader.fail(pointer, "must be an array of [x, y] corners");
+        return std::nullopt;
+    }
+    std::vector<solver::Coord> ring;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+        const json& corner = value[i];
+        if (!corner.is_array() || corner.size() != 2 || !corner[0].is_number() || !corner[1].is_number()) {
+            reader.fail(pointer + "/" + std::to_string(i), "must be an [x, y] pair of numbers");
+            return std::nullopt;
+        }
+        ring.push_back({corner[0].get<double>() * frame.unit_km, corner[1].get<double>() * frame.unit_km});
+    }
+    if (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+    return ring;
+}
+
+// A zone without a name is "zone <n>", n counting the forest's zones from 1.
+std::optional<solver::Zone> read_zone(FieldReader& reader, const json& value, const std::string& pointer,
+                                      const CoordFrame& frame, std::size_t index, bool allow_id) {
+    if (allow_id ? !reader.object(value, pointer, {"name", "polygon", "id"})
+                 : !reader.object(value, pointer, {"name", "polygon"}))
+        return std::nullopt;
+    solver::Zone zone;
+    zone.name = reader.string(value, pointer, "name", false).value_or("zone " + std::to_string(index + 1));
+    if (!value.contains("polygon")) {
+        reader.fail(pointer + "/polygon", "is required");
+        return std::nullopt;
+    }
+    auto ring = read_ring(reader, value["polygon"], pointer + "/polygon", frame);
+    if (!ring) return std::nullopt;
+    zone.ring = std::move(*ring);
+    return zone;
+}
+
+// round_minutes: a number, or null for none.
+std::optional<double> read_round_minutes(FieldReader& reader, const json& body) {
+    if (!body.contains("round_minutes") || body["round_minutes"].is_null()) return std::nullopt;
+    return reader.number(body, "", "round_minutes", false);
+}
+
+// Refuses more bases or zone corners than the server takes before they are read one by one.
+void check_fleet_size(const json& body, const InputLimits& limits) {
+    if (body.contains("bases") && body["bases"].is_array() && body["bases"].size() > limits.max_bases)
+        throw ValidationError(422, "Forest too large",
+                              {{"/bases", "has " + std::to_string(body["bases"].size()) +
+                                              " bases; this server takes at most " + std::to_string(limits.max_bases)}});
+    if (!body.contains("no_fly") || !body["no_fly"].is_array()) return;
+    std::size_t corners = 0;
+    for (const json& zone : body["no_fly"])
+        if (zone.is_object() && zone.contains("polygon") && zone["polygon"].is_array()) corners += zone["polygon"].size();
+    if (corners > limits.max_zone_corners)
+        throw ValidationError(422, "Forest too large",
+                              {{"/no_fly", "has " + std::to_string(corners) +
+                                               " corners; this server takes at most " +
+                                               std::to_string(limits.max_zone_corners)}});
+}
+
+// `base` or `bases`: exactly one of the two.
+void read_bases(FieldReader& reader, const json& body, std::optional<Crs> crs, const CoordFrame& frame,
+                solver::Forest& forest) {
+    const bool single = body.contains("base"), several = body.contains("bases");
+    if (single && several) {
+        reader.fail("/bases", "cannot stand beside base: give either base (one base) or bases (several)");
+        return;
+    }
+    if (!single && !several) {
+        reader.fail("/base", "is required (or bases, a list of named bases)");
+        return;
+    }
+    if (!crs) return;
+    if (single) {
+        if (auto base = read_single_base(reader, body["base"], frame)) forest.bases = {*base};
+        return;
+    }
+    if (!body["bases"].is_array()) {
+        reader.fail("/bases", "must be an array");
+        return;
+    }
+    forest.bases.clear();
+    const json& bases = body["bases"];
+    for (std::size_t i = 0; i < bases.size(); ++i)
+        if (auto base = read_base(reader, bases[i], "/bases/" + std::to_string(i), frame, true))
+            forest.bases.push_back(std::move(*base));
+}
+
+void read_no_fly(FieldReader& reader, const json& body, std::optional<Crs> crs, const CoordFrame& frame,
+                 solver::Forest& forest) {
+    if (!body.contains("no_fly") || body["no_fly"].is_null()) return;
+    if (!body["no_fly"].is_array()) {
+        reader.fail("/no_fly", "must be an array");
+        return;
+    }
+    if (!crs) return;
+    const json& zones = body["no_fly"];
+    for (std::size_t i = 0; i < zones.size(); ++i)
+        if (auto zone = read_zone(reader, zones[i], "/no_fly/" + std::to_string(i), frame, i, true))
+            forest.no_fly.push_back(std::move(*zone));
 }
 
 // "planar", "wgs84" or a projected CRS PROJ knows (planar km for the solver, the CRS
@@ -114,8 +256,10 @@ solver::Forest forest_from_json(const json& body, const InputLimits& limits) {
     std::vector<FieldError> errors;
     FieldReader reader(errors, limits.json);
     if (!reader.object(body, "",
-                       {"name", "crs", "origin", "base", "rounds", "uav", "points", "id", "created_at", "updated_at"}))
+                       {"name", "crs", "origin", "base", "bases", "rounds", "uav", "round_minutes", "no_fly", "points",
+                        "id", "created_at", "updated_at"}))
         throw_if_any(std::move(errors), "Invalid forest");
+    check_fleet_size(body, limits);
     solver::Forest forest;
     const auto crs = read_crs(reader, body, forest.geo);
     forest.crs = crs.value_or(Crs::planar);
@@ -126,11 +270,9 @@ solver::Forest forest_from_json(const json& body, const InputLimits& limits) {
         forest.rounds = static_cast<int>(*rounds);
     if (body.contains("uav"))
         if (auto uav = read_uav(reader, body["uav"], "/uav")) forest.uav = *uav;
-    if (!body.contains("base")) {
-        reader.fail("/base", "is required");
-    } else if (crs && reader.object(body["base"], "/base", {axes(*crs).x, axes(*crs).y})) {
-        if (auto at = read_coord(reader, body["base"], "/base", frame)) forest.bases.front().at = *at;
-    }
+    forest.round_minutes = read_round_minutes(reader, body);
+    read_bases(reader, body, crs, frame, forest);
+    read_no_fly(reader, body, crs, frame, forest);
     if (!body.contains("points")) {
         reader.fail("/points", "is required");
     } else if (!body["points"].is_array()) {
@@ -159,7 +301,10 @@ void check_plannable(const solver::Forest& forest, const InputLimits& limits) {
     if (forest.points.size() > limits.max_points)
         errors.push_back({"/points", "has " + std::to_string(forest.points.size()) +
                                          " points; this server takes at most " + std::to_string(limits.max_points)});
-    check_range(errors, "/base", forest.crs, forest.bases.front().at);
+    const bool single = forest.bases.size() == 1 && forest.bases.front().name == solver::kSingleBaseName;
+    for (std::size_t b = 0; b < forest.bases.size(); ++b)
+        check_range(errors, single ? std::string("/base") : "/bases/" + std::to_string(b), forest.crs,
+                    forest.bases[b].at);
     for (std::size_t i = 0; i < forest.points.size(); ++i)
         check_range(errors, "/points/" + std::to_string(i), forest.crs, forest.points[i].at);
     if (errors.empty()) {
@@ -186,19 +331,45 @@ json to_json(const solver::Point& point, const CoordFrame& frame) {
     return body;
 }
 
+json to_json(const solver::Base& base, const CoordFrame& frame) {
+    json body = {{"name", base.name}, {"uavs", base.uavs}};
+    body.update(coordinates(frame, base.at));
+    return body;
+}
+
+json to_json(const solver::Zone& zone, const CoordFrame& frame) {
+    json polygon = json::array();
+    for (const auto& corner : zone.ring) polygon.push_back(json::array({corner.x / frame.unit_km, corner.y / frame.unit_km}));
+    return {{"name", zone.name}, {"polygon", std::move(polygon)}};
+}
+
 json to_json(const solver::Forest& forest) {
     const CoordFrame frame = frame_of(forest);
     json body = {
         {"name", forest.name},
         {"crs", forest.geo.projected.empty() ? std::string(solver::to_string(forest.crs)) : forest.geo.projected},
-        {"base", coordinates(frame, forest.bases.front().at)},
         {"rounds", forest.rounds},
     };
+    if (forest.bases.size() == 1 && forest.bases.front().name == solver::kSingleBaseName) {
+        body["base"] = coordinates(frame, forest.bases.front().at);
+        if (forest.bases.front().uavs != 1) body["base"]["uavs"] = forest.bases.front().uavs;
+    } else {
+        json bases = json::array();
+        for (const auto& base : forest.bases) bases.push_back(to_json(base, frame));
+        body["bases"] = std::move(bases);
+    }
+    if (forest.round_minutes) body["round_minutes"] = *forest.round_minutes;
+    if (!forest.no_fly.empty()) {
+        json zones = json::array();
+        for (const auto& zone : forest.no_fly) zones.push_back(to_json(zone, frame));
+        body["no_fly"] = std::move(zones);
+    }
     if (forest.geo.origin) body["origin"] = {{"lon", forest.geo.origin->x}, {"lat", forest.geo.origin->y}};
     json uav = json::object();
     if (forest.uav.max_leg_km) uav["max_leg_km"] = *forest.uav.max_leg_km;
     if (forest.uav.max_sortie_km) uav["max_sortie_km"] = *forest.uav.max_sortie_km;
     if (forest.uav.speed_kmh) uav["speed_kmh"] = *forest.uav.speed_kmh;
+    if (forest.uav.turnaround_min) uav["turnaround_min"] = *forest.uav.turnaround_min;
     body["uav"] = uav;
     json points = json::array();
     for (const auto& point : forest.points) points.push_back(to_json(point, frame));
@@ -223,12 +394,14 @@ db::ForestPatch parse_forest_patch(std::string_view text, const InputLimits& lim
     std::vector<FieldError> errors;
     FieldReader reader(errors, limits.json);
     db::ForestPatch patch;
-    if (reader.object(body, "", {"name", "rounds", "uav"})) {
+    if (reader.object(body, "", {"name", "rounds", "uav", "round_minutes"})) {
         patch.name = reader.string(body, "", "name", false);
         if (auto rounds = reader.integer(body, "", "rounds", false, INT32_MIN, INT32_MAX))
             patch.rounds = static_cast<int>(*rounds);
         if (body.contains("uav")) patch.uav = read_uav(reader, body["uav"], "/uav");
-        if (body.empty()) reader.fail("", "names no field to change (name, rounds, uav)");
+        // null clears the window.
+        if (body.contains("round_minutes")) patch.round_minutes = read_round_minutes(reader, body);
+        if (body.empty()) reader.fail("", "names no field to change (name, rounds, uav, round_minutes)");
     }
     throw_if_any(std::move(errors), "Invalid forest patch");
     if (patch.rounds && (*patch.rounds < 1 || *patch.rounds > limits.max_rounds))
@@ -260,6 +433,68 @@ PointPatch parse_point_patch(std::string_view text, const CoordFrame& frame, con
         if (patch.y && (*patch.y < -90 || *patch.y > 90)) range.push_back({"/lat", "must be between -90 and 90"});
     }
     if (!range.empty()) throw ValidationError(422, "Point cannot be planned", std::move(range));
+    return patch;
+}
+
+solver::Base parse_base(std::string_view text, const CoordFrame& frame, const InputLimits& limits) {
+    const json body = parse_json_body(text, limits.json);
+    std::vector<FieldError> errors;
+    FieldReader reader(errors, limits.json);
+    auto base = read_base(reader, body, "", frame, false);
+    throw_if_any(std::move(errors), "Invalid base");
+    return *base;
+}
+
+solver::Zone parse_zone(std::string_view text, const CoordFrame& frame, std::size_t index, const InputLimits& limits) {
+    const json body = parse_json_body(text, limits.json);
+    std::vector<FieldError> errors;
+    FieldReader reader(errors, limits.json);
+    auto zone = read_zone(reader, body, "", frame, index, false);
+    throw_if_any(std::move(errors), "Invalid no-fly zone");
+    if (zone->ring.size() > limits.max_zone_corners)
+        throw ValidationError(422, "Forest too large",
+                              {{"/polygon", "has " + std::to_string(zone->ring.size()) +
+                                                " corners; this server takes at most " +
+                                                std::to_string(limits.max_zone_corners)}});
+    return *zone;
+}
+
+BasePatch parse_base_patch(std::string_view text, const CoordFrame& frame, const InputLimits& limits) {
+    const json body = parse_json_body(text, limits.json);
+    std::vector<FieldError> errors;
+    FieldReader reader(errors, limits.json);
+    BasePatch patch;
+    const AxisNames names = axes(frame.crs);
+    if (reader.object(body, "", {"name", "uavs", names.x, names.y})) {
+        patch.name = reader.string(body, "", "name", false);
+        if (auto uavs = reader.integer(body, "", "uavs", false, INT32_MIN, INT32_MAX)) patch.uavs = static_cast<int>(*uavs);
+        patch.x = reader.number(body, "", names.x, false);
+        patch.y = reader.number(body, "", names.y, false);
+        if (body.empty()) reader.fail("", "names no field to change (name, uavs, " + std::string(names.x) + ", " +
+                                              names.y + ")");
+    }
+    throw_if_any(std::move(errors), "Invalid base patch");
+    if (patch.x) *patch.x *= frame.unit_km;
+    if (patch.y) *patch.y *= frame.unit_km;
+    return patch;
+}
+
+ZonePatch parse_zone_patch(std::string_view text, const CoordFrame& frame, const InputLimits& limits) {
+    const json body = parse_json_body(text, limits.json);
+    std::vector<FieldError> errors;
+    FieldReader reader(errors, limits.json);
+    ZonePatch patch;
+    if (reader.object(body, "", {"name", "polygon"})) {
+        patch.name = reader.string(body, "", "name", false);
+        if (body.contains("polygon")) patch.ring = read_ring(reader, body["polygon"], "/polygon", frame);
+        if (body.empty()) reader.fail("", "names no field to change (name, polygon)");
+    }
+    throw_if_any(std::move(errors), "Invalid no-fly zone patch");
+    if (patch.ring && patch.ring->size() > limits.max_zone_corners)
+        throw ValidationError(422, "Forest too large",
+                              {{"/polygon", "has " + std::to_string(patch.ring->size()) +
+                                                " corners; this server takes at most " +
+                                                std::to_string(limits.max_zone_corners)}});
     return patch;
 }
 

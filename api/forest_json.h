@@ -3,7 +3,9 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "db/forest_patch.h"
 #include "api/json_input.h"
@@ -15,12 +17,20 @@ namespace lookout::api {
 struct InputLimits {
     std::size_t max_points = 5000;
     int max_rounds = 24;
+    // Bases and no-fly zone corners (over all zones): the zone-avoiding distances grow
+    // with the square of the corners.
+    std::size_t max_bases = 200;
+    std::size_t max_zone_corners = 2000;
     JsonLimits json;
 };
 
 // Parses and validates a forest document. Malformed bodies (bad JSON, wrong types,
-// unknown fields) throw ValidationError(400); forests that cannot be planned (rounds < 1,
-// an unreachable point, duplicate names, too many points) throw ValidationError(422).
+// unknown fields, both or neither of base and bases) throw ValidationError(400); forests
+// that cannot be planned (rounds < 1, an unreachable point, duplicate names, too many
+// points, a base or point inside a no-fly zone, uavs < 1) throw ValidationError(422).
+// The fleet fields: `bases` [{name, x/y or lon/lat, uavs}] or `base` {x/y, uavs},
+// uav.turnaround_min, round_minutes, no_fly [{name, polygon: [[x, y], ...]}] (a closing
+// corner is dropped; an unnamed zone is "zone <n>").
 // The read-only fields the server adds (id, created_at, updated_at) are ignored, so a
 // forest read from the API can be sent back.
 solver::Forest parse_forest(std::string_view text, const InputLimits& limits = {});
@@ -42,7 +52,11 @@ CoordFrame frame_of(const solver::Forest& forest);
 // The forest document; `crs` decides x/y or lon/lat. A projected forest gives its CRS
 // name as crs and x, y in that CRS's units; a planar one its origin when it has one.
 nlohmann::json to_json(const solver::Forest& forest);
+// `base` when the forest has one base named solver::kSingleBaseName (with uavs only when
+// not 1), else `bases`; round_minutes, uav.turnaround_min and no_fly where set.
 nlohmann::json to_json(const solver::Point& point, const CoordFrame& frame);
+nlohmann::json to_json(const solver::Base& base, const CoordFrame& frame);
+nlohmann::json to_json(const solver::Zone& zone, const CoordFrame& frame);
 
 // One point of a forest with the given frame, e.g. the body of POST .../points.
 solver::Point parse_point(std::string_view text, const CoordFrame& frame, const InputLimits& limits = {});
@@ -58,5 +72,26 @@ struct PointPatch {
     std::optional<double> y;  // y or lat
 };
 PointPatch parse_point_patch(std::string_view text, const CoordFrame& frame, const InputLimits& limits = {});
+
+// One base {name, x/y or lon/lat, uavs} (POST .../bases) and one zone {name, polygon}
+// (POST .../zones; unnamed, it is "zone <index + 1>"). Throws ValidationError(400) for
+// malformed bodies; whether they fit the forest is check_plannable's.
+solver::Base parse_base(std::string_view text, const CoordFrame& frame, const InputLimits& limits = {});
+solver::Zone parse_zone(std::string_view text, const CoordFrame& frame, std::size_t index,
+                        const InputLimits& limits = {});
+
+struct BasePatch {
+    std::optional<std::string> name;
+    std::optional<int> uavs;
+    std::optional<double> x;  // x or lon (km for planar and projected forests)
+    std::optional<double> y;  // y or lat
+};
+BasePatch parse_base_patch(std::string_view text, const CoordFrame& frame, const InputLimits& limits = {});
+
+struct ZonePatch {
+    std::optional<std::string> name;
+    std::optional<std::vector<solver::Coord>> ring;  // forest coordinates, no closing corner
+};
+ZonePatch parse_zone_patch(std::string_view text, const CoordFrame& frame, const InputLimits& limits = {});
 
 }  // namespace lookout::api

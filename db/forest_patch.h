@@ -15,6 +15,8 @@ struct ForestPatch {
     std::optional<std::string> name;
     std::optional<int> rounds;
     std::optional<solver::UavLimits> uav;
+    // Set: the new round window, or none (null in the request clears it).
+    std::optional<std::optional<double>> round_minutes;
 };
 
 }  // namespace lookout::db
