@@ -46,6 +46,7 @@ tags:
   - name: service
   - name: forests
   - name: points
+  - name: fleet
   - name: plans
   - name: views
   - name: ogc
@@ -105,8 +106,9 @@ paths:
       operationId: createForest
       summary: Create a forest from a forest document or a GeoJSON FeatureCollection
       description: |
-        The forest document is the format of bench/instances (`../shared/bench/FORMAT.md`),
-        accepted as is; read-only fields of a served forest (id, created_at, updated_at,
+        The forest document is the format of bench/instances and bench/fleet, accepted as
+        is (one `base`, or several named `bases` with their `uavs`, round windows and
+        no-fly zones); read-only fields of a served forest (id, created_at, updated_at,
         points[].id) are ignored, so a forest read from the API can be sent back.
         With Content-Type application/geo+json the body is a FeatureCollection of Point
         features ([lon, lat] WGS84, as GET .../geojson writes them and GIS tools write
@@ -131,6 +133,9 @@ paths:
               wgs84:
                 summary: A WGS84 forest with a battery limit and a speed
                 value: {"name": "black-forest", "crs": "wgs84", "base": {"lon": 8.3, "lat": 48.55}, "rounds": 2, "uav": {"max_leg_km": 100, "max_sortie_km": 120, "speed_kmh": 54}, "points": [{"name": "T1", "level": "high", "lon": 8.35092, "lat": 48.59987}, {"name": "T2", "level": "low", "lon": 8.12116, "lat": 48.59943}]}
+              fleet:
+                summary: Two bases (three UAVs), a 120-minute round window and a no-fly zone
+                value: {"name": "district-7", "crs": "planar", "rounds": 2, "bases": [{"name": "north", "x": 10, "y": 40, "uavs": 2}, {"name": "south", "x": 0, "y": 0, "uavs": 1}], "uav": {"max_leg_km": 60, "speed_kmh": 54, "turnaround_min": 20}, "round_minutes": 120, "no_fly": [{"name": "airfield", "polygon": [[20, 20], [30, 20], [30, 28], [20, 28]]}], "points": [{"name": "H1", "level": "high", "x": 12.5, "y": 40.1}, {"name": "L1", "level": "low", "x": 3.2, "y": 7.7}, {"name": "L2", "level": "low", "x": 35, "y": 22}]}
           application/geo+json:
             schema: {$ref: "#/components/schemas/FeatureCollection"}
             examples:
@@ -170,10 +175,12 @@ paths:
     patch:
       tags: [forests]
       operationId: patchForest
-      summary: Change name, rounds or UAV limits
+      summary: Change name, rounds, UAV limits or the round window
       description: |
-        Only the fields present change; `uav` replaces the limits as a whole. A change
-        that strands a point (a shorter max_leg_km) is refused with 422 and writes nothing.
+        Only the fields present change; `uav` replaces the limits as a whole (with
+        turnaround_min); `round_minutes: null` removes the window. A change that strands
+        a point (a shorter max_leg_km) is refused with 422 and writes nothing. Bases and
+        no-fly zones change through .../bases and .../zones.
       requestBody:
         required: true
         content:
@@ -184,6 +191,8 @@ paths:
                 value: {"name": "ridge (summer)"}
               three_rounds:
                 value: {"rounds": 3, "uav": {"max_leg_km": 120}}
+              window:
+                value: {"round_minutes": 150, "uav": {"max_leg_km": 120, "speed_kmh": 54, "turnaround_min": 15}}
           application/merge-patch+json:
             schema: {$ref: "#/components/schemas/ForestPatch"}
       responses:
@@ -316,6 +325,231 @@ paths:
         "204": {description: Deleted.}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
+
+  /v1/forests/{id}/bases:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+    get:
+      tags: [fleet]
+      operationId: listBases
+      summary: The bases of a forest
+      responses:
+        "200":
+          description: Every base, in creation order (the first is the forest's first base).
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [items]
+                properties:
+                  items: {type: array, items: {$ref: "#/components/schemas/Base"}}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    post:
+      tags: [fleet]
+      operationId: createBase
+      summary: Add a base with its UAVs
+      description: |
+        Coordinates as the forest's crs names them. The forest with the new base is checked
+        as a whole forest document would be: a base inside a no-fly zone (the problem names
+        both), uavs < 1 or a duplicate name is refused with 422 naming the field of this
+        body, and nothing is stored.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/BaseInput"}
+            examples:
+              dock:
+                value: {"name": "east", "x": 5, "y": 5, "uavs": 2}
+      responses:
+        "201":
+          description: The stored base.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Base"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: Another request gave the forest a base of this name meanwhile.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+
+  /v1/forests/{id}/bases/{bid}:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+      - $ref: "#/components/parameters/BaseId"
+    get:
+      tags: [fleet]
+      operationId: getBase
+      summary: One base
+      responses:
+        "200":
+          description: The base.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Base"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    patch:
+      tags: [fleet]
+      operationId: patchBase
+      summary: Rename or move a base, or change its UAVs
+      description: |
+        Checked as the whole forest would be: a move that strands a point (no base can
+        reach it and return within the battery, around the zones) or puts the base in a
+        zone, uavs < 1 or a duplicate name is a 422 naming the field, and nothing changes.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/BasePatch"}
+            examples:
+              more_uavs:
+                value: {"uavs": 2}
+          application/merge-patch+json:
+            schema: {$ref: "#/components/schemas/BasePatch"}
+      responses:
+        "200":
+          description: The changed base.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Base"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: Another request gave the forest a base of this name meanwhile.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+    delete:
+      tags: [fleet]
+      operationId: deleteBase
+      summary: Remove a base
+      description: The last base, or one some point needs (no other base reaches it), stays (422).
+      responses:
+        "204": {description: Deleted.}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+
+  /v1/forests/{id}/zones:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+    get:
+      tags: [fleet]
+      operationId: listZones
+      summary: The no-fly zones of a forest
+      responses:
+        "200":
+          description: Every zone, in creation order.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [items]
+                properties:
+                  items: {type: array, items: {$ref: "#/components/schemas/Zone"}}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    post:
+      tags: [fleet]
+      operationId: createZone
+      summary: Add a no-fly zone
+      description: |
+        The polygon is in the forest's coordinates. Checked as the whole forest would be:
+        a self-intersecting or degenerate polygon, a base or point inside it (the problem
+        names both), a point no base can reach any more around it, or a duplicate name is
+        a 422, and nothing is stored. Unnamed, it is "zone <n>".
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/ZoneInput"}
+            examples:
+              triangle:
+                value: {"name": "burn", "polygon": [[50, 50], [51, 50], [50.5, 51]]}
+      responses:
+        "201":
+          description: The stored zone.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Zone"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: Another request gave the forest a zone of this name meanwhile.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+
+  /v1/forests/{id}/zones/{zid}:
+    parameters:
+      - $ref: "#/components/parameters/ForestId"
+      - $ref: "#/components/parameters/ZoneId"
+    get:
+      tags: [fleet]
+      operationId: getZone
+      summary: One no-fly zone
+      responses:
+        "200":
+          description: The zone.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Zone"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    patch:
+      tags: [fleet]
+      operationId: patchZone
+      summary: Rename or reshape a no-fly zone
+      description: Checked as the whole forest would be (see POST); a refusal changes nothing.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/ZonePatch"}
+          application/merge-patch+json:
+            schema: {$ref: "#/components/schemas/ZonePatch"}
+      responses:
+        "200":
+          description: The changed zone.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Zone"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: Another request gave the forest a zone of this name meanwhile.
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
+    delete:
+      tags: [fleet]
+      operationId: deleteZone
+      summary: Remove a no-fly zone
+      responses:
+        "204": {description: Deleted.}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "422": {$ref: "#/components/responses/Unprocessable"}
 
   /v1/forests/{id}/geojson:
     parameters:
@@ -455,7 +689,7 @@ paths:
         "200":
           description: |
             The plan. `result` is the plan document that
-            ../shared/tools/validate_solution.py checks against the forest; a cancelled
+            tests/tools/validate_solution.py checks against the forest; a cancelled
             running plan keeps its best-so-far result with "partial": true.
           content:
             application/json:
@@ -927,6 +1161,16 @@ components:
       in: path
       required: true
       schema: {type: integer, minimum: 1}
+    BaseId:
+      name: bid
+      in: path
+      required: true
+      schema: {type: integer, minimum: 1}
+    ZoneId:
+      name: zid
+      in: path
+      required: true
+      schema: {type: integer, minimum: 1}
     PlanId:
       name: pid
       in: path
@@ -1096,6 +1340,7 @@ components:
         max_leg_km: {type: number, exclusiveMinimum: 0, description: Longest single leg.}
         max_sortie_km: {type: number, exclusiveMinimum: 0, description: Longest flight base -> base; longer rounds split into sorties.}
         speed_kmh: {type: number, exclusiveMinimum: 0, description: Gives flight_minutes in results.}
+        turnaround_min: {type: number, minimum: 0, default: 0, description: "Minutes between two sorties one UAV flies in a round (battery swap or charge)."}
 
     PointInput:
       type: object
@@ -1118,9 +1363,94 @@ components:
             id: {type: integer}
             forest_id: {type: integer}
 
+    SingleBase:
+      type: object
+      description: "The one base of a forest (named \"base\"): {x, y} or {lon, lat} as the crs says, and its UAVs."
+      properties:
+        x: {type: number}
+        y: {type: number}
+        lon: {type: number, minimum: -180, maximum: 180}
+        lat: {type: number, minimum: -90, maximum: 90}
+        uavs: {type: integer, minimum: 1, default: 1}
+        id: {type: integer, readOnly: true}
+
+    BaseInput:
+      type: object
+      required: [name]
+      description: A base (dock) with x, y or lon, lat as the forest's crs says, and the UAVs stationed there.
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        x: {type: number}
+        y: {type: number}
+        lon: {type: number, minimum: -180, maximum: 180}
+        lat: {type: number, minimum: -90, maximum: 90}
+        uavs: {type: integer, minimum: 1, default: 1}
+
+    Base:
+      allOf:
+        - $ref: "#/components/schemas/BaseInput"
+        - type: object
+          required: [id, uavs]
+          properties:
+            id: {type: integer}
+            forest_id: {type: integer}
+
+    BasePatch:
+      type: object
+      minProperties: 1
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        uavs: {type: integer, minimum: 1}
+        x: {type: number}
+        y: {type: number}
+        lon: {type: number}
+        lat: {type: number}
+
+    Ring:
+      type: array
+      description: |
+        One simple polygon (no holes, not self-intersecting) as [x, y] corners in the
+        forest's coordinates ([lon, lat] for wgs84, metres for a projected CRS); a closing
+        corner equal to the first is optional and dropped.
+      minItems: 3
+      items:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number}
+
+    ZoneInput:
+      type: object
+      required: [polygon]
+      description: Airspace no UAV may enter; a flight may follow its edges and pass its corners.
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200, description: "Unnamed, the zone is \"zone <n>\" (its position, from 1)."}
+        polygon: {$ref: "#/components/schemas/Ring"}
+
+    Zone:
+      allOf:
+        - $ref: "#/components/schemas/ZoneInput"
+        - type: object
+          required: [id, name]
+          properties:
+            id: {type: integer}
+            forest_id: {type: integer}
+
+    ZonePatch:
+      type: object
+      minProperties: 1
+      additionalProperties: false
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        polygon: {$ref: "#/components/schemas/Ring"}
+
     ForestInput:
       type: object
-      required: [name, base, points]
+      required: [name, points]
+      description: Exactly one of `base` and `bases`.
+      oneOf:
+        - required: [base]
+        - required: [bases]
       properties:
         name: {type: string, minLength: 1, maxLength: 200}
         crs: {$ref: "#/components/schemas/Crs"}
@@ -1134,9 +1464,21 @@ components:
           properties:
             lon: {type: number, minimum: -180, maximum: 180}
             lat: {type: number, minimum: -89, maximum: 89}
-        base: {$ref: "#/components/schemas/Coord"}
+        base: {$ref: "#/components/schemas/SingleBase"}
+        bases:
+          type: array
+          minItems: 1
+          description: Several named bases, each with its UAVs; the first is where wgs84 zones are judged from.
+          items: {$ref: "#/components/schemas/BaseInput"}
         rounds: {type: integer, minimum: 1, default: 2, description: Flights per day.}
         uav: {$ref: "#/components/schemas/Uav"}
+        round_minutes:
+          type: [number, "null"]
+          exclusiveMinimum: 0
+          description: "Every UAV's sorties plus turnarounds in one round fit in this many minutes (needs uav.speed_kmh)."
+        no_fly:
+          type: array
+          items: {$ref: "#/components/schemas/ZoneInput"}
         points:
           type: array
           maxItems: 5000
@@ -1154,6 +1496,12 @@ components:
             points:
               type: array
               items: {$ref: "#/components/schemas/Point"}
+            bases:
+              type: array
+              items: {$ref: "#/components/schemas/Base"}
+            no_fly:
+              type: array
+              items: {$ref: "#/components/schemas/Zone"}
 
     ForestSummary:
       type: object
@@ -1185,6 +1533,7 @@ components:
         name: {type: string, minLength: 1, maxLength: 200}
         rounds: {type: integer, minimum: 1}
         uav: {$ref: "#/components/schemas/Uav"}
+        round_minutes: {type: [number, "null"], exclusiveMinimum: 0, description: null removes the window.}
 
     PointPatch:
       type: object
@@ -1225,7 +1574,10 @@ components:
 
     PlanDocument:
       type: object
-      description: The plan document of ../shared/bench/FORMAT.md, plus sortie_km and flight times.
+      description: |
+        The bench kit's plan document, plus sortie_km and flight times. Where the forest has
+        fleet fields (bases other than one named "base", more than one UAV, a round window
+        or no-fly zones) every sortie is a FleetSortie object.
       required: [total_km, rounds]
       properties:
         total_km: {type: number}
@@ -1245,9 +1597,35 @@ components:
               distance_km: {type: number}
               sorties:
                 type: array
-                items: {type: array, items: {type: string, description: A point name.}}
+                items:
+                  oneOf:
+                    - {type: array, items: {type: string, description: A point name.}}
+                    - $ref: "#/components/schemas/FleetSortie"
               sortie_km: {type: array, items: {type: number}}
               flight_minutes: {type: number}
+
+    FleetSortie:
+      type: object
+      required: [base, uav, points, km]
+      description: |
+        One flight of one UAV from its base back to it. A UAV flies its sorties of a round
+        one after another in the listed order, uav.turnaround_min apart, from the round's start.
+      properties:
+        base: {type: string, description: The base's name.}
+        uav: {type: integer, minimum: 1, description: The UAV at that base, counting from 1.}
+        points: {type: array, items: {type: string}, description: The stops in order.}
+        path:
+          type: array
+          description: |
+            Only where the forest has no-fly zones: the flown polyline base -> stops -> base
+            with the zone corners it passes, in the forest's coordinates.
+          items: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+        km: {type: number}
+        minutes: {type: number, description: With a known speed.}
+        eta_min:
+          type: array
+          items: {type: number}
+          description: With a known speed, minutes from the round's start at each stop.
 
     PlanSummary:
       type: object

@@ -301,6 +301,16 @@ void check_plannable(const solver::Forest& forest, const InputLimits& limits) {
     if (forest.points.size() > limits.max_points)
         errors.push_back({"/points", "has " + std::to_string(forest.points.size()) +
                                          " points; this server takes at most " + std::to_string(limits.max_points)});
+    // Checked here too: the checks below may read the first base.
+    if (forest.bases.empty()) errors.push_back({"/bases", "must hold at least one base"});
+    if (forest.bases.size() > limits.max_bases)
+        errors.push_back({"/bases", "has " + std::to_string(forest.bases.size()) +
+                                        " bases; this server takes at most " + std::to_string(limits.max_bases)});
+    std::size_t corners = 0;
+    for (const auto& zone : forest.no_fly) corners += zone.ring.size();
+    if (corners > limits.max_zone_corners)
+        errors.push_back({"/no_fly", "has " + std::to_string(corners) + " corners; this server takes at most " +
+                                         std::to_string(limits.max_zone_corners)});
     const bool single = forest.bases.size() == 1 && forest.bases.front().name == solver::kSingleBaseName;
     for (std::size_t b = 0; b < forest.bases.size(); ++b)
         check_range(errors, single ? std::string("/base") : "/bases/" + std::to_string(b), forest.crs,

@@ -1,5 +1,6 @@
 #include "api/plan_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -108,6 +109,13 @@ solver::Coord stop_at(const solver::Forest& forest, const solver::Sortie& sortie
     return forest.points[static_cast<std::size_t>(sortie.stops[index] - 1)].at;
 }
 
+// A path vertex read back from a document in another unit (metres) may differ from the
+// stop in the last bits.
+bool same_place(solver::Coord a, solver::Coord b) {
+    const double tolerance = 1e-9 * std::max({1.0, std::abs(b.x), std::abs(b.y)});
+    return std::abs(a.x - b.x) <= tolerance && std::abs(a.y - b.y) <= tolerance;
+}
+
 // Km flown from the base to each stop, along the path where there is one (the detour
 // corners lie between the stops), else along the straight legs.
 std::vector<double> km_to_stops(const solver::Forest& forest, const solver::Sortie& sortie) {
@@ -129,7 +137,7 @@ std::vector<double> km_to_stops(const solver::Forest& forest, const solver::Sort
     // because the stops are matched one after another.
     for (std::size_t v = 1; v < sortie.path.size() && km.size() < sortie.stops.size(); ++v) {
         flown += solver::distance_km(forest.crs, sortie.path[v - 1], sortie.path[v]);
-        if (sortie.path[v] == stop_at(forest, sortie, km.size())) km.push_back(flown);
+        if (same_place(sortie.path[v], stop_at(forest, sortie, km.size()))) km.push_back(flown);
     }
     while (km.size() < sortie.stops.size()) km.push_back(flown);
     return km;

@@ -4,6 +4,7 @@ add_library(lookout_db STATIC
     migrations.cpp
     snapshots.cpp
     forest_store.cpp
+    fleet_store.cpp
     job_store.cpp
 )
 add_library(lookout::db ALIAS lookout_db)

@@ -43,21 +43,27 @@ solver::GeoReference geo_from(const Statement& query, int first) {
 ForestId ForestStore::create(const solver::Forest& forest) {
     Transaction transaction(connection_);
     Statement insert(connection_,
-                     "INSERT INTO forests (name, crs, base_x, base_y, rounds, max_leg_km, max_sortie_km, speed_kmh, "
-                     "crs_name, crs_unit_km, origin_lon, origin_lat, created_at, updated_at) "
+                     "INSERT INTO forests (name, crs, rounds, max_leg_km, max_sortie_km, speed_kmh, turnaround_min, "
+                     "round_minutes, crs_name, crs_unit_km, origin_lon, origin_lat, created_at, updated_at) "
                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
                      "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
     insert.bind(1, forest.name)
         .bind(2, solver::to_string(forest.crs))
-        .bind(3, forest.bases.front().at.x)
-        .bind(4, forest.bases.front().at.y)
-        .bind(5, forest.rounds)
-        .bind(6, forest.uav.max_leg_km)
-        .bind(7, forest.uav.max_sortie_km)
-        .bind(8, forest.uav.speed_kmh);
+        .bind(3, forest.rounds)
+        .bind(4, forest.uav.max_leg_km)
+        .bind(5, forest.uav.max_sortie_km)
+        .bind(6, forest.uav.speed_kmh)
+        .bind(7, forest.uav.turnaround_min)
+        .bind(8, forest.round_minutes);
     bind_geo(insert, 9, forest.geo);
     insert.run();
     const auto id = ForestId{connection_.last_insert_rowid()};
+    // A document's single base is "/base", several are "/bases/<i>".
+    const bool single = forest.bases.size() == 1 && forest.bases.front().name == solver::kSingleBaseName;
+    for (std::size_t b = 0; b < forest.bases.size(); ++b)
+        insert_base(id, forest.bases[b], single ? std::string("/base/name") : "/bases/" + std::to_string(b) + "/name");
+    for (std::size_t z = 0; z < forest.no_fly.size(); ++z)
+        insert_zone(id, forest.no_fly[z], "/no_fly/" + std::to_string(z) + "/name");
 
     Statement point_insert(connection_, "INSERT INTO points (forest_id, name, level, x, y) VALUES (?, ?, ?, ?, ?)");
     for (std::size_t i = 0; i < forest.points.size(); ++i) {
@@ -102,24 +108,37 @@ int ForestStore::count_points(ForestId id) {
 }
 
 StoredForest ForestStore::get_settings(ForestId id) {
-    Statement query(connection_,
-                    "SELECT name, crs, base_x, base_y, rounds, max_leg_km, max_sortie_km, speed_kmh, created_at, "
-                    "updated_at, crs_name, crs_unit_km, origin_lon, origin_lat FROM forests WHERE id = ?");
-    query.bind(1, raw(id));
-    if (!query.step()) throw NotFound("forest " + std::to_string(raw(id)));
     StoredForest stored;
     stored.id = id;
     auto& forest = stored.forest;
-    forest.name = query.column_text(0);
-    forest.crs = crs_from(query.column_text(1));
-    forest.bases.front().at = {query.column_double(2), query.column_double(3)};
-    forest.rounds = query.column_int(4);
-    forest.uav.max_leg_km = query.column_optional_double(5);
-    forest.uav.max_sortie_km = query.column_optional_double(6);
-    forest.uav.speed_kmh = query.column_optional_double(7);
-    stored.created_at = query.column_text(8);
-    stored.updated_at = query.column_text(9);
-    forest.geo = geo_from(query, 10);
+    {
+        Statement query(connection_,
+                        "SELECT name, crs, rounds, max_leg_km, max_sortie_km, speed_kmh, created_at, updated_at, "
+                        "crs_name, crs_unit_km, origin_lon, origin_lat, turnaround_min, round_minutes "
+                        "FROM forests WHERE id = ?");
+        query.bind(1, raw(id));
+        if (!query.step()) throw NotFound("forest " + std::to_string(raw(id)));
+        forest.name = query.column_text(0);
+        forest.crs = crs_from(query.column_text(1));
+        forest.rounds = query.column_int(2);
+        forest.uav.max_leg_km = query.column_optional_double(3);
+        forest.uav.max_sortie_km = query.column_optional_double(4);
+        forest.uav.speed_kmh = query.column_optional_double(5);
+        stored.created_at = query.column_text(6);
+        stored.updated_at = query.column_text(7);
+        forest.geo = geo_from(query, 8);
+        forest.uav.turnaround_min = query.column_optional_double(12);
+        forest.round_minutes = query.column_optional_double(13);
+    }
+    forest.bases.clear();
+    for (auto& base : list_bases(id)) {
+        stored.base_ids.push_back(base.id);
+        forest.bases.push_back(std::move(base.base));
+    }
+    for (auto& zone : list_zones(id)) {
+        stored.zone_ids.push_back(zone.id);
+        forest.no_fly.push_back(std::move(zone.zone));
+    }
     return stored;
 }
 
@@ -170,12 +189,18 @@ void ForestStore::patch(ForestId id, const ForestPatch& patch) {
     }
     if (patch.uav) {
         Statement update(connection_,
-                         "UPDATE forests SET max_leg_km = ?, max_sortie_km = ?, speed_kmh = ? WHERE id = ?");
+                         "UPDATE forests SET max_leg_km = ?, max_sortie_km = ?, speed_kmh = ?, turnaround_min = ? "
+                         "WHERE id = ?");
         update.bind(1, patch.uav->max_leg_km)
             .bind(2, patch.uav->max_sortie_km)
             .bind(3, patch.uav->speed_kmh)
-            .bind(4, raw(id))
+            .bind(4, patch.uav->turnaround_min)
+            .bind(5, raw(id))
             .run();
+    }
+    if (patch.round_minutes) {
+        Statement update(connection_, "UPDATE forests SET round_minutes = ? WHERE id = ?");
+        update.bind(1, *patch.round_minutes).bind(2, raw(id)).run();
     }
     transaction.commit();
 }

@@ -27,11 +27,26 @@ struct StoredPoint {
     solver::Point point;
 };
 
-// A forest as stored: point_ids[i] is the id of forest.points[i] (points in id order).
+struct StoredBase {
+    BaseId id{};
+    ForestId forest_id{};
+    solver::Base base;
+};
+
+struct StoredZone {
+    ZoneId id{};
+    ForestId forest_id{};
+    solver::Zone zone;
+};
+
+// A forest as stored: point_ids[i] is the id of forest.points[i] (points in id order),
+// base_ids[i] of forest.bases[i] and zone_ids[i] of forest.no_fly[i] (both in id order).
 struct StoredForest {
     ForestId id{};
     solver::Forest forest;
     std::vector<PointId> point_ids;
+    std::vector<BaseId> base_ids;
+    std::vector<ZoneId> zone_ids;
     std::string created_at;  // ISO-8601 UTC
     std::string updated_at;
 };
@@ -55,10 +70,11 @@ class ForestStore {
   public:
     explicit ForestStore(Connection& connection) : connection_(connection) {}
 
-    // Stores the forest with all its points at once.
+    // Stores the forest with all its bases, zones and points at once.
     ForestId create(const solver::Forest& forest);
     StoredForest get(ForestId id);
-    // The forest without its points (name, crs, base, rounds, uav, timestamps): one row.
+    // The forest without its points (name, crs, bases, zones, rounds, uav, round window,
+    // timestamps): one forest row plus its few bases and zones.
     StoredForest get_settings(ForestId id);
     int count_points(ForestId id);
     bool exists(ForestId id);
@@ -76,9 +92,31 @@ class ForestStore {
     void update_point(ForestId forest, PointId point, const solver::Point& value);
     void remove_point(ForestId forest, PointId point);
 
+    // Bases and no-fly zones (db/fleet_store.cpp). Whether the forest can still be
+    // planned after a change is the caller's check; these keep names unique (Conflict,
+    // pointer "/name") and a zone's corners in ring order.
+    BaseId add_base(ForestId forest, const solver::Base& base);
+    StoredBase get_base(ForestId forest, BaseId base);
+    std::vector<StoredBase> list_bases(ForestId forest);
+    // Replaces name, coordinates and uavs of the base.
+    void update_base(ForestId forest, BaseId base, const solver::Base& value);
+    void remove_base(ForestId forest, BaseId base);
+
+    ZoneId add_zone(ForestId forest, const solver::Zone& zone);
+    StoredZone get_zone(ForestId forest, ZoneId zone);
+    std::vector<StoredZone> list_zones(ForestId forest);
+    // Replaces name and ring of the zone.
+    void update_zone(ForestId forest, ZoneId zone, const solver::Zone& value);
+    void remove_zone(ForestId forest, ZoneId zone);
+
   private:
     void touch(ForestId id);
     void require_forest(ForestId id);
+    // Rows only: no transaction, no touch. `pointer` names the field a duplicate name
+    // is reported at.
+    BaseId insert_base(ForestId forest, const solver::Base& base, const std::string& pointer);
+    ZoneId insert_zone(ForestId forest, const solver::Zone& zone, const std::string& pointer);
+    void insert_corners(ZoneId zone, const std::vector<solver::Coord>& ring);
 
     Connection& connection_;
 };

@@ -206,13 +206,48 @@ constexpr std::string_view kDropRoutes = R"sql(
 DROP TABLE routes;
 )sql";
 
+// Fleets: a forest has one or more named bases with UAVs (in id order; the first is the
+// origin of the plane wgs84 zones are judged in), no-fly zones whose corners are rows in
+// ring order, a round window and a turnaround. Today's single base becomes the base named
+// "base" with one UAV, which is what a document's `base` means.
+constexpr std::string_view kFleets = R"sql(
+CREATE TABLE bases (
+    id        INTEGER PRIMARY KEY AUTOINCREMENT,
+    forest_id INTEGER NOT NULL REFERENCES forests (id) ON DELETE CASCADE,
+    name      TEXT    NOT NULL,
+    x         REAL    NOT NULL,
+    y         REAL    NOT NULL,
+    uavs      INTEGER NOT NULL DEFAULT 1 CHECK (uavs >= 1),
+    UNIQUE (forest_id, name)
+);
+INSERT INTO bases (forest_id, name, x, y, uavs) SELECT id, 'base', base_x, base_y, 1 FROM forests ORDER BY id;
+ALTER TABLE forests DROP COLUMN base_x;
+ALTER TABLE forests DROP COLUMN base_y;
+ALTER TABLE forests ADD COLUMN round_minutes  REAL;
+ALTER TABLE forests ADD COLUMN turnaround_min REAL;
+CREATE TABLE zones (
+    id        INTEGER PRIMARY KEY AUTOINCREMENT,
+    forest_id INTEGER NOT NULL REFERENCES forests (id) ON DELETE CASCADE,
+    name      TEXT    NOT NULL,
+    UNIQUE (forest_id, name)
+);
+CREATE TABLE zone_corners (
+    zone_id  INTEGER NOT NULL REFERENCES zones (id) ON DELETE CASCADE,
+    position INTEGER NOT NULL,
+    x        REAL    NOT NULL,
+    y        REAL    NOT NULL,
+    PRIMARY KEY (zone_id, position)
+) WITHOUT ROWID;
+)sql";
+
 // Append only: a released migration never changes, a schema change is a new entry.
-const std::array<Migration, 5> kMigrations{{
+const std::array<Migration, 6> kMigrations{{
     {kInitialSchema},
     {{}, ids_never_come_back},
     {kSharedSnapshots, move_snapshots_out_of_plans},
     {kGeoReference},
     {kDropRoutes},
+    {kFleets},
 }};
 
 int pragma_int(Connection& connection, const char* pragma) {

@@ -9,6 +9,16 @@ using nlohmann::json;
 
 json optional_text(const std::optional<std::string>& value) { return value ? json(*value) : json(nullptr); }
 
+// {"id": ids[i], ...entry} for each entry of a document's array.
+template <class Id>
+void with_ids(json& entries, const std::vector<Id>& ids) {
+    for (std::size_t i = 0; i < entries.size() && i < ids.size(); ++i) {
+        json entry = {{"id", db::raw(ids[i])}};
+        entry.update(entries[i]);
+        entries[i] = std::move(entry);
+    }
+}
+
 // The stored options are the normalised plan request (api::to_json(PlanRequest)); the
 // algorithm and seed are shown at the top level, the rest under "options".
 json options_of(const db::Job& job) {
@@ -27,12 +37,10 @@ std::string plan_path(db::JobId id) { return "/v1/plans/" + std::to_string(db::r
 json forest_document(const db::StoredForest& stored) {
     json document = {{"id", db::raw(stored.id)}};
     document.update(api::to_json(stored.forest));
-    auto& points = document["points"];
-    for (std::size_t i = 0; i < points.size() && i < stored.point_ids.size(); ++i) {
-        json point = {{"id", db::raw(stored.point_ids[i])}};
-        point.update(points[i]);
-        points[i] = std::move(point);
-    }
+    with_ids(document["points"], stored.point_ids);
+    if (document.contains("bases")) with_ids(document["bases"], stored.base_ids);
+    else if (!stored.base_ids.empty()) document["base"]["id"] = db::raw(stored.base_ids.front());
+    if (document.contains("no_fly")) with_ids(document["no_fly"], stored.zone_ids);
     document["created_at"] = stored.created_at;
     document["updated_at"] = stored.updated_at;
     return document;
@@ -52,6 +60,18 @@ json forest_summary(const db::ForestSummary& summary) {
 json point_document(const db::StoredPoint& point, const api::CoordFrame& frame) {
     json document = {{"id", db::raw(point.id)}, {"forest_id", db::raw(point.forest_id)}};
     document.update(api::to_json(point.point, frame));
+    return document;
+}
+
+json base_document(const db::StoredBase& base, const api::CoordFrame& frame) {
+    json document = {{"id", db::raw(base.id)}, {"forest_id", db::raw(base.forest_id)}};
+    document.update(api::to_json(base.base, frame));
+    return document;
+}
+
+json zone_document(const db::StoredZone& zone, const api::CoordFrame& frame) {
+    json document = {{"id", db::raw(zone.id)}, {"forest_id", db::raw(zone.forest_id)}};
+    document.update(api::to_json(zone.zone, frame));
     return document;
 }
 

@@ -12,12 +12,17 @@
 
 namespace lookout::server {
 
-// The forest document (api::to_json) with id, created_at, updated_at and each point's id.
+// The forest document (api::to_json) with id, created_at, updated_at and the id of each
+// point, base and no-fly zone.
 nlohmann::json forest_document(const db::StoredForest& stored);
 // A row of GET /v1/forests: id, name, crs, rounds, point_count, timestamps.
 nlohmann::json forest_summary(const db::ForestSummary& summary);
 // A point with its id and forest_id; coordinates as the forest's crs names them.
 nlohmann::json point_document(const db::StoredPoint& point, const api::CoordFrame& frame);
+// A base {id, forest_id, name, x/y or lon/lat, uavs} and a no-fly zone {id, forest_id,
+// name, polygon}, in the forest's units.
+nlohmann::json base_document(const db::StoredBase& base, const api::CoordFrame& frame);
+nlohmann::json zone_document(const db::StoredZone& zone, const api::CoordFrame& frame);
 
 // "/v1/plans/{id}", the plan resource's path.
 std::string plan_path(db::JobId id);

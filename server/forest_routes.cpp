@@ -59,6 +59,7 @@ solver::Forest patched(solver::Forest forest, const db::ForestPatch& patch) {
     if (patch.name) forest.name = *patch.name;
     if (patch.rounds) forest.rounds = *patch.rounds;
     if (patch.uav) forest.uav = *patch.uav;
+    if (patch.round_minutes) forest.round_minutes = *patch.round_minutes;
     return forest;
 }
 

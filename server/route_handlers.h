@@ -19,6 +19,18 @@ void patch_point(RouteContext&, const httplib::Request&, httplib::Response&);
 void delete_point(RouteContext&, const httplib::Request&, httplib::Response&);
 void forest_geojson(RouteContext&, const httplib::Request&, httplib::Response&);
 
+// fleet_routes.cpp
+void list_bases(RouteContext&, const httplib::Request&, httplib::Response&);
+void create_base(RouteContext&, const httplib::Request&, httplib::Response&);
+void get_base(RouteContext&, const httplib::Request&, httplib::Response&);
+void patch_base(RouteContext&, const httplib::Request&, httplib::Response&);
+void delete_base(RouteContext&, const httplib::Request&, httplib::Response&);
+void list_zones(RouteContext&, const httplib::Request&, httplib::Response&);
+void create_zone(RouteContext&, const httplib::Request&, httplib::Response&);
+void get_zone(RouteContext&, const httplib::Request&, httplib::Response&);
+void patch_zone(RouteContext&, const httplib::Request&, httplib::Response&);
+void delete_zone(RouteContext&, const httplib::Request&, httplib::Response&);
+
 // plan_routes.cpp
 void create_plan(RouteContext&, const httplib::Request&, httplib::Response&);
 void list_forest_plans(RouteContext&, const httplib::Request&, httplib::Response&);

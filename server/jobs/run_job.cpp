@@ -4,6 +4,7 @@
 #include "server/jobs/snapshot.h"
 #include "solver/exact.h"
 #include "solver/instance.h"
+#include "solver/plan.h"
 
 namespace lookout::server {
 db::JobProgress to_job_progress(const solver::Progress& progress) {
@@ -23,6 +24,11 @@ db::JobOutcome run_job(const db::Job& job,
     const solver::Instance instance(forest);
     if (options.algorithm == solver::Algorithm::exact) solver::require_exact_size(instance);
     const solver::SolveResult result = solver::solve(instance, options);
+    // A plan that breaks the forest (above all a round window the fleet cannot fit) is
+    // never stored: the plan fails with the reason.
+    if (!result.plan.rounds.empty())
+        if (const auto problems = solver::check_feasible(instance, result.plan); !problems.empty())
+            throw solver::InfeasibleInstance("no plan within the forest's limits was found: " + problems.front());
 
     db::JobOutcome outcome;
     outcome.status = stop.stop_requested() ? db::JobStatus::cancelled : db::JobStatus::succeeded;

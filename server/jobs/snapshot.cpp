@@ -14,6 +14,8 @@ api::InputLimits stored_input_limits() {
     api::InputLimits limits;
     limits.max_points = std::numeric_limits<std::size_t>::max();
     limits.max_rounds = std::numeric_limits<int>::max();
+    limits.max_bases = std::numeric_limits<std::size_t>::max();
+    limits.max_zone_corners = std::numeric_limits<std::size_t>::max();
     limits.json.max_depth = 64;
     limits.json.xml_text = false;  // names an older version let in; the XML writers replace them
     return limits;

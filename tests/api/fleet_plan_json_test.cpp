@@ -210,7 +210,12 @@ TEST(FleetPlanJson, ProjectedForestsGivePathsInMetres) {
     plan.rounds[0].sorties[0].path = {{0, 0}, {4, 1}, {6, 1}, {10, 0}, {6, 1}, {4, 1}, {0, 0}};
     const json document = plan_to_json(forest, plan);
     EXPECT_EQ(document["rounds"][0]["sorties"][0]["path"][1], json({4000.0, 1000.0}));
-    EXPECT_EQ(stored_plan_from_json(document, forest).rounds[0].sorties[0].path, plan.rounds[0].sorties[0].path);
+    const solver::Plan back = stored_plan_from_json(document, forest);
+    ASSERT_EQ(back.rounds[0].sorties[0].path.size(), 7u);
+    EXPECT_NEAR(back.rounds[0].sorties[0].path[1].x, 4.0, 1e-12);
+    // The stop is found on the path read back from metres: the ETA is at H1, not at the end.
+    const double to_h1 = 2 * std::hypot(4.0, 1.0) + 2;
+    EXPECT_NEAR(plan_to_json(forest, back)["rounds"][0]["sorties"][0]["eta_min"][0].get<double>(), to_h1 * 2, 1e-9);
 }
 
 TEST(FleetPlanJson, ForestsWithoutFleetFieldsKeepListsOfNames) {

@@ -61,7 +61,7 @@ TEST_F(ForestStoreTest, DuplicatePointNameWritesNothing) {
 
 TEST_F(ForestStoreTest, UnknownIdsThrowNotFound) {
     EXPECT_THROW(store_.get(ForestId{42}), NotFound);
-    EXPECT_THROW(store_.patch(ForestId{42}, {.name = "x", .rounds = {}, .uav = {}}), NotFound);
+    EXPECT_THROW(store_.patch(ForestId{42}, {.name = "x", .rounds = {}, .uav = {}, .round_minutes = {}}), NotFound);
     EXPECT_THROW(store_.remove(ForestId{42}), NotFound);
     EXPECT_THROW(store_.list_points(ForestId{42}), NotFound);
     const auto id = store_.create(small_forest());
@@ -85,12 +85,12 @@ TEST_F(ForestStoreTest, ListPagesWithACursor) {
 
 TEST_F(ForestStoreTest, PatchChangesOnlyGivenFields) {
     const auto id = store_.create(small_forest());
-    store_.patch(id, {.name = "renamed", .rounds = std::nullopt, .uav = std::nullopt});
+    store_.patch(id, {.name = "renamed", .rounds = std::nullopt, .uav = std::nullopt, .round_minutes = {}});
     auto stored = store_.get(id);
     EXPECT_EQ(stored.forest.name, "renamed");
     EXPECT_EQ(stored.forest.rounds, 2);
     EXPECT_EQ(stored.forest.uav.max_leg_km, 100);
-    store_.patch(id, {.name = std::nullopt, .rounds = 3, .uav = solver::UavLimits{}});
+    store_.patch(id, {.name = std::nullopt, .rounds = 3, .uav = solver::UavLimits{}, .round_minutes = {}});
     stored = store_.get(id);
     EXPECT_EQ(stored.forest.rounds, 3);
     EXPECT_FALSE(stored.forest.uav.max_leg_km);
@@ -98,7 +98,7 @@ TEST_F(ForestStoreTest, PatchChangesOnlyGivenFields) {
 
 TEST_F(ForestStoreTest, PatchToInvalidRoundsIsRefusedByTheSchema) {
     const auto id = store_.create(small_forest());
-    EXPECT_THROW(store_.patch(id, {.name = {}, .rounds = 0, .uav = {}}), Error);
+    EXPECT_THROW(store_.patch(id, {.name = {}, .rounds = 0, .uav = {}, .round_minutes = {}}), Error);
     EXPECT_EQ(store_.get(id).forest.rounds, 2);
 }
 

@@ -148,8 +148,8 @@ TEST(Migrations, AreIdempotent) {
         Connection connection(dir.file("x.db"));
         migrate(connection);
         Statement(connection,
-                  "INSERT INTO forests (name, crs, base_x, base_y, rounds, created_at, updated_at) "
-                  "VALUES ('f', 'planar', 0, 0, 2, 'now', 'now')")
+                  "INSERT INTO forests (name, crs, rounds, created_at, updated_at) "
+                  "VALUES ('f', 'planar', 2, 'now', 'now')")
             .run();
         migrate(connection);
     }

@@ -128,6 +128,10 @@ TEST(OpenApi, RequestExamplesAreAccepted) {
         if (auto at = path.find("{id}"); at != std::string::npos) path.replace(at, 4, std::to_string(forest));
         if (auto at = path.find("{pid}"); at != std::string::npos)
             path.replace(at, 5, std::to_string(first_point.get<std::int64_t>()));
+        if (auto at = path.find("{bid}"); at != std::string::npos) {
+            const auto bases = body_json(client->Get("/v1/forests/" + std::to_string(forest) + "/bases"));
+            path.replace(at, 5, std::to_string(bases["items"][0]["id"].get<std::int64_t>()));
+        }
         ASSERT_TRUE(example.method == "POST" || example.method == "PATCH") << "no sender for " << example.method;
         auto result = example.method == "POST" ? client->Post(path, example.body, example.media_type)
                                                : client->Patch(path, example.body, example.media_type);
