@@ -7,3 +7,7 @@ target_link_libraries(lookout_microbench PRIVATE lookout::solver nlohmann_json::
                       benchmark::benchmark lookout_options)
 target_compile_definitions(lookout_microbench PRIVATE
     LOOKOUT_BENCH_INSTANCES="${CMAKE_CURRENT_SOURCE_DIR}/instances")
+
+# The fleet planner on the forests of bench/fleet (bench/fleet/README.md).
+add_executable(lookout_fleet_bench fleet/fleet_bench.cpp)
+target_link_libraries(lookout_fleet_bench PRIVATE lookout::solver nlohmann_json::nlohmann_json lookout_options)

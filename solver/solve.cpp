@@ -5,6 +5,7 @@
 #include <string>
 
 #include "solver/exact.h"
+#include "solver/fleet.h"
 #include "solver/genetic.h"
 #include "solver/hgwode.h"
 #include "solver/iga.h"
@@ -34,6 +35,9 @@ constexpr std::array<AlgorithmName, 10> kAlgorithmNames{{
 }};
 
 SolveResult run_algorithm(const Instance& instance, const SolveOptions& options) {
+    // Several UAVs or a round window: only the fleet planner (behind memetic) honours them.
+    require_single_uav_algorithm(instance, options.algorithm);
+    if (instance.needs_fleet_planner()) return run_fleet(instance, options);
     switch (options.algorithm) {
     case Algorithm::ga: return run_genetic(instance, options, {false, false});
     case Algorithm::msga_mutation: return run_genetic(instance, options, {true, false});
@@ -92,7 +96,13 @@ SolveResult solve(const Instance& instance, const SolveOptions& options) {
         throw std::invalid_argument("certify time limit must not be negative");
     SolveResult result = run_algorithm(instance, options);
     // exact certifies its own plan; a stopped run is not worth a proof.
-    if (options.certify && options.algorithm != Algorithm::exact && !result.stopped) certify(instance, options, result);
+    if (instance.needs_fleet_planner()) {
+        // The branch-and-cut bounds one UAV from one base without a clock, not a fleet.
+        if (options.certify && !result.stopped)
+            result.plan.certificate = Certificate{std::nullopt, std::nullopt, false, "certificates cover one UAV from one base; a fleet plan has none"};
+    } else if (options.certify && options.algorithm != Algorithm::exact && !result.stopped) {
+        certify(instance, options, result);
+    }
     with_paths(instance, result.plan);
     return result;
 }
