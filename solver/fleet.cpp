@@ -23,17 +23,18 @@ constexpr int kUntimedGenerations = 300;
 // A run with a time limit but no generation cap runs until the limit.
 constexpr int kTimedGenerations = 10000000;
 
-// SISR's parameters (Christiaens and Vanden Berghe 2020, Table 3): average number of
-// visits removed, longest string, split-string rate, blink rate.
-constexpr double kAverageRemoved = 10;
+// SISR's parameters (Christiaens and Vanden Berghe 2020): average number of visits
+// removed (their 10 doubled: 20 gave 713.6 km against 717.5 median on fleet-open-s01,
+// 3 seeds, 5 s), longest string, split-string rate, blink rate.
+constexpr double kAverageRemoved = 20;
 constexpr double kMaxString = 10;
 constexpr double kSplitRate = 0.5;
 constexpr double kSplitDepth = 0.3;  // chance to stop growing the kept middle of a split string
 constexpr double kBlink = 0.01;
 // Annealing temperatures in multiples of the mean distance from a point to its nearest
 // neighbour: the start accepts detours of a few legs, the end nearly none.
-constexpr double kStartTemperature = 1.0;
-constexpr double kEndTemperature = 0.01;
+constexpr double kStartTemperature = 3.0;
+constexpr double kEndTemperature = 0.03;
 
 std::string describe(double value) {
     std::ostringstream out;
