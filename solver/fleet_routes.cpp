@@ -178,12 +178,15 @@ void FleetRoutes::drop_empty_sorties() {
 }
 
 void FleetRoutes::polish_sorties() {
-    for (FleetSortie& sortie : sorties_) {
-        if (sortie.stops.size() < 2) continue;
-        while (improve_sortie(sortie)) {
-        }
-        set_km(sortie, closed_km(model_->instance(), model_->uav_home(sortie.uav), sortie.stops));
-    }
+    for (std::size_t s = 0; s < sorties_.size(); ++s) polish_sortie(static_cast<int>(s));
+}
+
+void FleetRoutes::polish_sortie(int s) {
+    FleetSortie& sortie = sorties_[static_cast<std::size_t>(s)];
+    if (sortie.stops.size() < 3) return;
+    bool changed = false;
+    while (improve_sortie(sortie)) changed = true;
+    if (changed) set_km(sortie, closed_km(model_->instance(), model_->uav_home(sortie.uav), sortie.stops));
 }
 
 // One improving 2-opt (segment reversal) or relocation of one stop, first found.

@@ -122,6 +122,7 @@ class FleetRoutes {
                static_cast<std::size_t>(uav);
     }
     void consider_new_sortie(int node, int round, bool honour_window, FleetInsertion& best) const;
+    void polish_sortie(int sortie);
     bool improve_sortie(FleetSortie& sortie);
     void set_km(FleetSortie& sortie, double km);
 
