@@ -2,8 +2,8 @@
 // several seeds, prints km and seconds per seed, their medians and the process's peak
 // RSS, and writes each plan as a fleet plan document for tests/tools/validate_solution.py.
 //
-// usage: lookout_fleet_bench FOREST.json [--seeds N] [--time-limit S] [--plan-dir DIR]
-//        (see bench/fleet/README.md)
+// usage: lookout_fleet_bench FOREST.json [--seeds N] [--time-limit S] [--generations G]
+//                            [--plan-dir DIR]   (see bench/fleet/README.md)
 
 #include <sys/resource.h>
 
@@ -105,17 +105,20 @@ double median(std::vector<double> values) {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::cerr << "usage: lookout_fleet_bench FOREST.json [--seeds N] [--time-limit S] [--plan-dir DIR]\n";
+        std::cerr << "usage: lookout_fleet_bench FOREST.json [--seeds N] [--time-limit S] [--generations G] "
+                     "[--plan-dir DIR]\n";
         return 2;
     }
     const std::string forest_path = argv[1];
     int seeds = 5;
     double time_limit_s = 15;
+    int generations = 0;  // 0: the planner's own cap
     std::string plan_dir;
     for (int i = 2; i + 1 < argc; i += 2) {
         const std::string flag = argv[i];
         if (flag == "--seeds") seeds = std::stoi(argv[i + 1]);
         else if (flag == "--time-limit") time_limit_s = std::stod(argv[i + 1]);
+        else if (flag == "--generations") generations = std::stoi(argv[i + 1]);
         else if (flag == "--plan-dir") plan_dir = argv[i + 1];
         else {
             std::cerr << "unknown flag " << flag << "\n";
@@ -134,6 +137,7 @@ int main(int argc, char** argv) {
         lookout::solver::SolveOptions options;
         options.algorithm = lookout::solver::Algorithm::memetic;
         options.seed = static_cast<std::uint64_t>(seed);
+        if (generations > 0) options.generations = generations;
         if (time_limit_s > 0) options.time_limit = std::chrono::milliseconds(static_cast<long long>(time_limit_s * 1000));
         const auto started = std::chrono::steady_clock::now();
         const lookout::solver::SolveResult result = lookout::solver::solve(instance, options);
