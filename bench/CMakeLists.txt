@@ -11,3 +11,5 @@ target_compile_definitions(lookout_microbench PRIVATE
 # The fleet planner on the forests of bench/fleet (bench/fleet/README.md).
 add_executable(lookout_fleet_bench fleet/fleet_bench.cpp)
 target_link_libraries(lookout_fleet_bench PRIVATE lookout::solver nlohmann_json::nlohmann_json lookout_options)
+# It reads forests with tests/support/bench_forest.h.
+target_compile_definitions(lookout_fleet_bench PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -17,53 +17,12 @@
 #include <vector>
 
 #include "solver/solve.h"
+#include "tests/support/bench_forest.h"
 
 namespace {
 
 using nlohmann::json;
 using lookout::solver::Coord;
-
-Coord read_coord(const json& at) {
-    if (at.contains("lon")) return {at["lon"].get<double>(), at["lat"].get<double>()};
-    return {at["x"].get<double>(), at["y"].get<double>()};
-}
-
-// The fleet fields of FORMAT.md's forest document (bases, uav limits, round_minutes,
-// no_fly), read without the api layer.
-lookout::solver::Forest read_forest(const json& doc) {
-    namespace s = lookout::solver;
-    s::Forest forest;
-    forest.name = doc.at("name").get<std::string>();
-    forest.crs = doc.value("crs", "planar") == "wgs84" ? s::Crs::wgs84 : s::Crs::planar;
-    forest.rounds = doc.value("rounds", 2);
-    if (doc.contains("bases")) {
-        forest.bases.clear();
-        for (const json& b : doc["bases"])
-            forest.bases.push_back({b.at("name").get<std::string>(), read_coord(b), b.value("uavs", 1)});
-    } else {
-        forest.bases.front().at = read_coord(doc.at("base"));
-        forest.bases.front().uavs = doc.at("base").value("uavs", 1);
-    }
-    if (doc.contains("uav")) {
-        const json& uav = doc["uav"];
-        if (uav.contains("max_leg_km")) forest.uav.max_leg_km = uav["max_leg_km"].get<double>();
-        if (uav.contains("max_sortie_km")) forest.uav.max_sortie_km = uav["max_sortie_km"].get<double>();
-        if (uav.contains("speed_kmh")) forest.uav.speed_kmh = uav["speed_kmh"].get<double>();
-        if (uav.contains("turnaround_min")) forest.uav.turnaround_min = uav["turnaround_min"].get<double>();
-    }
-    if (doc.contains("round_minutes")) forest.round_minutes = doc["round_minutes"].get<double>();
-    for (const json& zone : doc.value("no_fly", json::array())) {
-        s::Zone z{zone.value("name", ""), {}};
-        for (const json& v : zone.at("polygon")) z.ring.push_back({v[0].get<double>(), v[1].get<double>()});
-        if (z.ring.size() > 1 && z.ring.front() == z.ring.back()) z.ring.pop_back();
-        forest.no_fly.push_back(std::move(z));
-    }
-    for (const json& p : doc.at("points"))
-        forest.points.push_back({p.at("name").get<std::string>(),
-                                 p.at("level").get<std::string>() == "high" ? s::Level::high : s::Level::low,
-                                 read_coord(p)});
-    return forest;
-}
 
 json coord_json(const Coord& c) { return json::array({c.x, c.y}); }
 
@@ -130,7 +89,7 @@ int main(int argc, char** argv) {
         std::cerr << "cannot read " << forest_path << "\n";
         return 2;
     }
-    const lookout::solver::Forest forest = read_forest(json::parse(in));
+    const lookout::solver::Forest forest = lookout::testing::forest_of_document(json::parse(in));
     const lookout::solver::Instance instance(forest);
     std::vector<double> kms, seconds;
     for (int seed = 1; seed <= seeds; ++seed) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "solver/solve.h"
+#include "tests/support/bench_forest.h"
 #include "tests/support/random_forest.h"
 
 namespace lookout::solver {
@@ -186,6 +187,17 @@ TEST(Fleet, OtherAlgorithmsRefuseFleets) {
             EXPECT_NE(std::string(e.what()).find("use memetic for fleets"), std::string::npos) << e.what();
             EXPECT_EQ(std::string(e.what()).rfind(std::string(to_string(algorithm)), 0), 0U) << e.what();
         }
+    }
+}
+
+TEST(Fleet, BenchFleetForestsGiveFeasiblePlansAroundTheZones) {
+    // A short run (2000 ruin-and-recreate steps) on the 140- and 108-point districts.
+    for (const char* name : {"fleet-open-s01", "fleet-battery-s01"}) {
+        const Instance instance(testing::fleet_forest(name));
+        const SolveResult result = solve(instance, fleet_options(1, 2));
+        EXPECT_TRUE(check_feasible(instance, result.plan).empty()) << name;
+        for (const Round& round : result.plan.rounds)
+            for (const Sortie& sortie : round.sorties) EXPECT_FALSE(sortie.path.empty()) << name;
     }
 }
 
