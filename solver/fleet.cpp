@@ -35,6 +35,9 @@ constexpr double kBlink = 0.01;
 // neighbour: the start accepts detours of a few legs, the end nearly none.
 constexpr double kStartTemperature = 3.0;
 constexpr double kEndTemperature = 0.03;
+// Independent annealing chains that share the budget: the rounds' share of the low
+// points settles early in a chain, and a second chain escapes a poor share.
+constexpr int kChains = 2;
 
 std::string describe(double value) {
     std::ostringstream out;
@@ -78,12 +81,15 @@ class FleetSearch {
         while (generation < generations_) {
             int done = 0;
             for (; done < kStepsPerGeneration && !stopped() && !out_of_time() && !at_target(); ++done) {
+                const double done_share = fraction(step, total_steps);
+                const int chain = std::min(kChains - 1, static_cast<int>(done_share * kChains));
+                if (chain != chain_) start_chain(chain);
                 candidate = current_;
                 ruin(candidate);
                 recreate(candidate);
                 candidate.drop_empty_sorties();
                 const double threshold =
-                    cost(current_) - temperature(fraction(step, total_steps)) * std::log(1.0 - rng_.uniform01());
+                    cost(current_) - temperature(done_share * kChains - chain) * std::log(1.0 - rng_.uniform01());
                 if (cost(candidate) < threshold) {
                     std::swap(current_, candidate);
                     offer(current_);
@@ -101,7 +107,7 @@ class FleetSearch {
         result.stopped = stopped();
         if (!has_best_) {
             if (result.stopped) return result;  // no plan yet: nothing to keep
-            throw_shortfall();
+            complete_or_throw_shortfall();
         }
         best_.polish_sorties();
         result.plan = to_plan(best_);
@@ -127,6 +133,15 @@ class FleetSearch {
             done = std::max(done, elapsed.count() / static_cast<double>(options_.time_limit->count()));
         }
         return std::min(1.0, done);
+    }
+
+    // A new annealing chain from a new greedy plan (the best so far stays).
+    void start_chain(int chain) {
+        chain_ = chain;
+        current_ = FleetRoutes(model_);
+        recreate(current_);
+        current_.polish_sorties();
+        offer(current_);
     }
 
     double temperature(double done) const {
@@ -257,15 +272,16 @@ class FleetSearch {
     }
 
     // No plan fitted the windows: the closest one found, with the visits it left out
-    // put where they cost least regardless of the window, says which round lacks how
-    // many UAV minutes.
-    [[noreturn]] void throw_shortfall() {
+    // put where they cost least regardless of the window, is the plan if it fits after
+    // all; otherwise it says which round lacks how many UAV minutes (thrown).
+    void complete_or_throw_shortfall() {
         FleetRoutes routes = has_closest_ ? closest_ : current_;
         const int left_out = static_cast<int>(routes.unassigned().size());
         std::vector<int> pending = routes.unassigned();
         routes.unassigned().clear();
         for (int visit : pending) {
             const FleetInsertion where = routes.best_insertion(visit, 0, rng_, false);
+            // Only the battery or max_leg_km can refuse it, and check_fleet_fits ruled that out.
             if (where.found()) routes.insert(visit, where);
         }
         int worst_round = 0;
@@ -278,6 +294,12 @@ class FleetSearch {
                 worst_short = short_min;
                 worst_round = r;
             }
+        }
+        if (worst_short <= 1e-9 && routes.unassigned().empty()) {
+            // The left-out visits fit after all (the search ran out of time first).
+            routes.drop_empty_sorties();
+            offer(routes);
+            return;
         }
         throw InfeasibleInstance("no plan found that fits round " + std::to_string(worst_round + 1) + " into round_minutes " +
                                      describe(model_.window_min()) + ": its UAVs are " + describe(worst_short) +
@@ -292,6 +314,7 @@ class FleetSearch {
     Rng rng_;
     FleetRoutes current_, best_, closest_;
     bool has_best_ = false, has_closest_ = false;
+    int chain_ = 0;
     int generations_ = 0;
     Clock::time_point start_;
     std::optional<Clock::time_point> deadline_;
