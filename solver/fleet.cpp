@@ -24,10 +24,11 @@ constexpr int kUntimedGenerations = 300;
 constexpr int kTimedGenerations = 10000000;
 
 // SISR's parameters (Christiaens and Vanden Berghe 2020): average number of visits
-// removed (their 10 doubled: 20 gave 713.6 km against 717.5 median on fleet-open-s01,
-// 3 seeds, 5 s), longest string, split-string rate, blink rate.
-constexpr double kAverageRemoved = 20;
-constexpr double kMaxString = 10;
+// removed and longest string (their 10 and 10 became 40 and 15: with two chains all five
+// seeds reached 712.85 km on fleet-open-s01 in 300 generations, against a median of
+// 717.06 with 20 and 10), split-string rate, blink rate.
+constexpr double kAverageRemoved = 40;
+constexpr double kMaxString = 15;
 constexpr double kSplitRate = 0.5;
 constexpr double kSplitDepth = 0.3;  // chance to stop growing the kept middle of a split string
 constexpr double kBlink = 0.01;
