@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "api/flights.h"
 #include "geo/crs.h"
 #include "solver/plan.h"
 
@@ -25,6 +26,8 @@ json base_properties(const solver::Forest& forest) {
     if (forest.uav.max_leg_km) properties["leg_km"] = *forest.uav.max_leg_km;
     if (forest.uav.max_sortie_km) properties["sortie_km"] = *forest.uav.max_sortie_km;
     if (forest.uav.speed_kmh) properties["speed_kmh"] = *forest.uav.speed_kmh;
+    if (forest.uav.turnaround_min) properties["turn_min"] = *forest.uav.turnaround_min;
+    if (forest.round_minutes) properties["round_min"] = *forest.round_minutes;
     if (forest.crs == solver::Crs::wgs84) {
         properties["crs"] = "wgs84";
     } else if (!forest.geo.projected.empty()) {
@@ -35,6 +38,43 @@ json base_properties(const solver::Forest& forest) {
         properties["origin_lat"] = forest.geo.origin->y;
     }
     return properties;
+}
+
+// A fleet forest names every base and its UAVs; a single "base" of one UAV stays as the
+// paper's forests always were.
+void add_fleet_properties(const solver::Forest& forest, const solver::Base& base, json& properties) {
+    if (!solver::has_fleet_fields(forest)) return;
+    properties["name"] = base.name;
+    properties["uavs"] = base.uavs;
+}
+
+json base_features(const solver::Forest& forest, const solver::Forest& lonlat, bool with_settings) {
+    json features = json::array();
+    for (std::size_t b = 0; b < lonlat.bases.size(); ++b) {
+        json properties = b == 0 && with_settings ? base_properties(forest) : json{{"role", "base"}};
+        add_fleet_properties(forest, lonlat.bases[b], properties);
+        features.push_back(point_feature(lonlat.bases[b].at, std::move(properties)));
+    }
+    return features;
+}
+
+// Each no-fly zone as a Polygon of one closed ring, corners in the forest's own order
+// (RFC 7946 asks producers for counterclockwise rings and readers to accept either; the
+// order is kept so that the forest reads back as it was).
+json zone_features(const solver::Forest& lonlat) {
+    json features = json::array();
+    for (const auto& zone : lonlat.no_fly) {
+        json ring = json::array();
+        for (const solver::Coord& corner : closed_ring(zone)) ring.push_back(position(corner));
+        features.push_back({{"type", "Feature"},
+                            {"geometry", {{"type", "Polygon"}, {"coordinates", json::array({std::move(ring)})}}},
+                            {"properties", {{"role", "zone"}, {"name", zone.name}}}});
+    }
+    return features;
+}
+
+void append(json& features, json more) {
+    for (auto& feature : more) features.push_back(std::move(feature));
 }
 
 }  // namespace
@@ -57,8 +97,8 @@ solver::Forest lonlat_forest(const solver::Forest& forest, const char* what_file
 
 json forest_to_geojson(const solver::Forest& forest) {
     const solver::Forest lonlat = lonlat_forest(forest, "GeoJSON");
-    json features = json::array();
-    features.push_back(point_feature(lonlat.bases.front().at, base_properties(forest)));
+    json features = base_features(forest, lonlat, true);
+    append(features, zone_features(lonlat));
     for (const auto& point : lonlat.points)
         features.push_back(point_feature(point.at, {{"role", "point"},
                                                     {"name", point.name},
@@ -71,16 +111,16 @@ json plan_to_geojson(const solver::Forest& forest, const solver::Plan& plan, Geo
     const auto point_of = [&](int node) -> const solver::Point& {
         return lonlat.points[static_cast<std::size_t>(node - 1)];
     };
+    const auto flights = lonlat_flights(forest, plan);
     json features = json::array();
     if (layer != GeoLayer::points) {
         for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
             const auto& sorties = plan.rounds[r].sorties;
             for (std::size_t s = 0; s < sorties.size(); ++s) {
-                json line = json::array({position(lonlat.bases.front().at)});
-                for (int node : sorties[s].stops) line.push_back(position(point_of(node).at));
-                line.push_back(position(lonlat.bases.front().at));
-                json properties = {{"round", r + 1}, {"sortie", s + 1}, {"km", sorties[s].km},
-                                   {"stops", sorties[s].stops.size()}};
+                json line = json::array();
+                for (const FlightVertex& vertex : flights[r][s]) line.push_back(position(vertex.at));
+                json properties = {{"round", r + 1}, {"sortie", s + 1}, {"base", base_of(forest, sorties[s]).name},
+                                   {"uav", sorties[s].uav}, {"km", sorties[s].km}, {"stops", sorties[s].stops.size()}};
                 if (const auto minutes = solver::flight_minutes(sorties[s].km, forest.uav)) properties["minutes"] = *minutes;
                 features.push_back({{"type", "Feature"},
                                     {"geometry", {{"type", "LineString"}, {"coordinates", std::move(line)}}},
@@ -88,8 +128,9 @@ json plan_to_geojson(const solver::Forest& forest, const solver::Plan& plan, Geo
             }
         }
     }
+    if (layer == GeoLayer::all) append(features, zone_features(lonlat));
     if (layer != GeoLayer::sorties) {
-        features.push_back(point_feature(lonlat.bases.front().at, {{"role", "base"}}));
+        append(features, base_features(forest, lonlat, false));
         for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
             const auto& sorties = plan.rounds[r].sorties;
             for (std::size_t s = 0; s < sorties.size(); ++s)

@@ -9,23 +9,28 @@
 
 namespace lookout::api {
 
-// A forest from a FeatureCollection of Point features as GIS tools write it back: one
-// with properties.role = "base", the others points (role "point", empty or null) with
+// A forest from a FeatureCollection as GIS tools write it back: Point features with
+// properties.role = "base" (one, or one per base of a fleet with properties name and
+// uavs), Polygon features with role "zone" (or a Polygon without role: a no-fly zone of
+// one ring, properties name), and the points (role "point", empty or null) with
 // properties name and level; positions may carry a third value (altitude, ignored).
-// Null properties mean absent and unknown members are ignored. The base's properties
-// carry the settings (forest = the name, rounds, leg_km, sortie_km, speed_kmh; the
-// collection's own name/rounds/uav members are read when the base has none) and the
-// coordinate system: crs "wgs84" (default), a projected CRS PROJ knows (positions
-// transformed into it), or "planar" with origin_lon/origin_lat (positions onto the
-// tangent plane there, in km). Geometry is WGS84 lon/lat; "crs": "planar-km" (older
-// exports) means x, y in km. Throws ValidationError (400 for malformed input, 422 for
-// unplannable forests) with pointers into the GeoJSON body ("/features/3/properties/name").
+// Null properties mean absent and unknown members are ignored. The first base's properties
+// carry the settings (forest = the name, rounds, leg_km, sortie_km, speed_kmh, turn_min,
+// round_min; the collection's own name/rounds/uav members are read when the base has
+// none) and the coordinate system: crs "wgs84" (default), a projected CRS PROJ knows
+// (positions transformed into it), or "planar" with origin_lon/origin_lat (positions onto
+// the tangent plane there, in km). A single base without a name (or named "base") is the
+// forest's `base`; otherwise the bases are its `bases`. Geometry is WGS84 lon/lat;
+// "crs": "planar-km" (older exports) means x, y in km. Throws ValidationError (400 for
+// malformed input, 422 for unplannable forests) with pointers into the GeoJSON body
+// ("/features/3/properties/name").
 solver::Forest parse_forest_geojson(std::string_view text, const InputLimits& limits = {});
 
-// The forest in WGS84 lon/lat (RFC 7946): the base (properties role "base" and the
-// settings parse_forest_geojson reads) and the points (role "point", name, level).
-// Throws ValidationError(422) for a planar forest without origin: its km have no place
-// on Earth and a GIS tool would read them as degrees.
+// The forest in WGS84 lon/lat (RFC 7946): the bases (properties role "base", on the first
+// the settings parse_forest_geojson reads; for a fleet forest every base with name and
+// uavs), the no-fly zones (Polygon, role "zone", name) and the points (role "point",
+// name, level). Throws ValidationError(422) for a planar forest without origin: its km
+// have no place on Earth and a GIS tool would read them as degrees.
 nlohmann::json forest_to_geojson(const solver::Forest& forest);
 
 // The forest with lon/lat coordinates for a file that needs them (`what_file` names it
@@ -34,13 +39,16 @@ solver::Forest lonlat_forest(const solver::Forest& forest, const char* what_file
 
 enum class GeoLayer { all, points, sorties };
 
-// One LineString per sortie (properties round, sortie, km, stops and minutes of flight
-// when the speed is known; base -> stops -> base) and Point features for the base (role
-// "base") and each stop (role "stop", name, level, round, sortie, order = 1-based
-// position in its sortie; a high point appears once per round); `layer` keeps one
-// geometry type only. Field names fit Shapefile's 10 characters; the collection's name
-// (a GIS tool's layer name) is "<forest>-plan", "-points" or "-sorties". WGS84 lon/lat;
-// ValidationError(422) as forest_to_geojson.
+// One LineString per sortie along its flown path (base -> stops and the zone corners
+// between them -> base; straight legs where the sortie has no path) with properties
+// round, sortie, base (its name), uav, km, stops and minutes of flight when the speed is
+// known; Point features for every base (role "base", name and uavs for a fleet forest)
+// and each stop (role "stop", name, level, round, sortie, order = 1-based position in its
+// sortie; a high point appears once per round); Polygon features for the no-fly zones
+// (role "zone", name; layer all only). `layer` keeps one geometry type only. Field names
+// fit Shapefile's 10 characters; the collection's name (a GIS tool's layer name) is
+// "<forest>-plan", "-points" or "-sorties". WGS84 lon/lat; ValidationError(422) as
+// forest_to_geojson.
 nlohmann::json plan_to_geojson(const solver::Forest& forest, const solver::Plan& plan, GeoLayer layer = GeoLayer::all);
 
 }  // namespace lookout::api

@@ -22,9 +22,14 @@ using solver::Crs;
 // errors point into what the client sent.
 struct SourceMap {
     std::map<std::string, std::string> fields;
-    std::string base_feature;                 // "/features/k"
+    std::string base_feature;                 // "/features/k" of the first base
+    std::vector<std::string> base_features;   // bases[i] -> "/features/k"
+    std::vector<std::string> zone_features;   // no_fly[i] -> "/features/k"
     std::vector<std::string> point_features;  // points[i] -> "/features/k"
 };
+
+// A forest of this many bases and zones is already far beyond any district.
+constexpr std::size_t kMaxBasesAndZones = 1000;
 
 bool starts_with(const std::string& text, const std::string& prefix) { return text.rfind(prefix, 0) == 0; }
 
@@ -39,21 +44,36 @@ std::string feature_field(const std::string& feature, const std::string& rest) {
     return feature + "/properties" + rest;
 }
 
-std::string to_geojson_pointer(const SourceMap& map, const std::string& pointer) {
-    if (starts_with(pointer, "/points/")) {
-        const auto slash = pointer.find('/', 8);
-        const std::string index = pointer.substr(8, slash == std::string::npos ? std::string::npos : slash - 8);
-        const std::string rest = slash == std::string::npos ? "" : pointer.substr(slash);
-        std::size_t i = 0;
-        try {
-            i = std::stoul(index);
-        } catch (const std::exception&) {
-            return "/features";
-        }
-        if (i < map.point_features.size()) return feature_field(map.point_features[i], rest);
-        return "/features";
+// "/no_fly/2/polygon/3/0" of a zone feature: its ring is coordinates/0 of the Polygon.
+std::string zone_field(const std::string& feature, const std::string& rest) {
+    if (starts_with(rest, "/polygon")) return feature + "/geometry/coordinates/0" + rest.substr(8);
+    return rest.empty() ? feature : feature + "/properties" + rest;
+}
+
+// "/points/3/name" with prefix "/points/" -> feature of points[3] and "/name"; nullopt
+// when the pointer is not one of the list.
+std::optional<std::string> list_field(const std::string& pointer, const std::string& prefix,
+                                      const std::vector<std::string>& features, auto&& field) {
+    if (!starts_with(pointer, prefix)) return std::nullopt;
+    const auto slash = pointer.find('/', prefix.size());
+    const std::string index =
+        pointer.substr(prefix.size(), slash == std::string::npos ? std::string::npos : slash - prefix.size());
+    const std::string rest = slash == std::string::npos ? "" : pointer.substr(slash);
+    std::size_t i = 0;
+    try {
+        i = std::stoul(index);
+    } catch (const std::exception&) {
+        return std::string("/features");
     }
-    if (pointer == "/points") return "/features";
+    if (i < features.size()) return field(features[i], rest);
+    return std::string("/features");
+}
+
+std::string to_geojson_pointer(const SourceMap& map, const std::string& pointer) {
+    if (auto at = list_field(pointer, "/points/", map.point_features, feature_field)) return *at;
+    if (auto at = list_field(pointer, "/bases/", map.base_features, feature_field)) return *at;
+    if (auto at = list_field(pointer, "/no_fly/", map.zone_features, zone_field)) return *at;
+    if (pointer == "/points" || pointer == "/bases" || pointer == "/no_fly") return "/features";
     if (pointer == "/base" || starts_with(pointer, "/base/")) return feature_field(map.base_feature, pointer.substr(5));
     // The longest recorded field that is the pointer or a prefix of it.
     const std::string* best = nullptr;
@@ -99,6 +119,21 @@ std::optional<GeometryCrs> read_geometry_crs(FieldReader& reader, const json& bo
     return std::nullopt;
 }
 
+std::optional<solver::Coord> read_position(FieldReader& reader, const json* position, const std::string& pointer) {
+    if (!position || !position->is_array() || position->size() < 2 || position->size() > 3) {
+        reader.fail(pointer, "must be a position: an array of 2 numbers (or 3 with an altitude)");
+        return std::nullopt;
+    }
+    bool ok = true;
+    for (std::size_t i = 0; i < position->size(); ++i)
+        if (!(*position)[i].is_number()) {
+            reader.fail(pointer + "/" + std::to_string(i), "must be a number");
+            ok = false;
+        }
+    if (!ok) return std::nullopt;
+    return solver::Coord{(*position)[0].get<double>(), (*position)[1].get<double>()};
+}
+
 std::optional<solver::Coord> read_point_geometry(FieldReader& reader, const json& feature, const std::string& pointer) {
     const std::string at = pointer + "/geometry";
     if (!feature.contains("geometry") || feature["geometry"].is_null()) {
@@ -125,18 +160,41 @@ std::optional<solver::Coord> read_point_geometry(FieldReader& reader, const json
         reader.fail(at + "/type", "must be \"Point\": a forest is made of Point features, not " + *type);
         return std::nullopt;
     }
-    if (!position || !position->is_array() || position->size() < 2 || position->size() > 3) {
-        reader.fail(position_pointer, "must be a position: an array of 2 numbers (or 3 with an altitude)");
+    return read_position(reader, position, position_pointer);
+}
+
+// A Polygon of one ring (or a MultiPolygon of one such Polygon, as some writers make of a
+// polygon layer): a no-fly zone's corners, without the closing vertex.
+std::optional<std::vector<solver::Coord>> read_zone_geometry(FieldReader& reader, const json& feature,
+                                                             const std::string& pointer) {
+    const std::string at = pointer + "/geometry";
+    const json& geometry = feature["geometry"];
+    const json* rings = geometry.contains("coordinates") ? &geometry["coordinates"] : nullptr;
+    std::string rings_pointer = at + "/coordinates";
+    if (geometry.value("type", json()) == "MultiPolygon" && rings && rings->is_array() && rings->size() == 1) {
+        rings = &(*rings)[0];
+        rings_pointer += "/0";
+    } else if (geometry.value("type", json()) != "Polygon") {
+        reader.fail(at + "/type", "must be \"Polygon\" for a no-fly zone");
         return std::nullopt;
     }
-    bool ok = true;
-    for (std::size_t i = 0; i < position->size(); ++i)
-        if (!(*position)[i].is_number()) {
-            reader.fail(position_pointer + "/" + std::to_string(i), "must be a number");
-            ok = false;
-        }
-    if (!ok) return std::nullopt;
-    return solver::Coord{(*position)[0].get<double>(), (*position)[1].get<double>()};
+    if (!rings || !rings->is_array() || rings->empty() || !(*rings)[0].is_array()) {
+        reader.fail(rings_pointer, "must be an array of linear rings: the zone's outline");
+        return std::nullopt;
+    }
+    if (rings->size() > 1) {
+        reader.fail(rings_pointer + "/1", "is a hole; a no-fly zone is one ring without holes (send the hole's "
+                                          "outside as zones of their own)");
+        return std::nullopt;
+    }
+    std::vector<solver::Coord> ring;
+    const json& positions = (*rings)[0];
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        if (auto corner = read_position(reader, &positions[i], rings_pointer + "/0/" + std::to_string(i)))
+            ring.push_back(*corner);
+    if (ring.size() != positions.size()) return std::nullopt;
+    if (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();  // GeoJSON rings are closed
+    return ring;
 }
 
 // Integral numbers written as reals (2.0, as some drivers store integer columns) read as integers.
@@ -184,6 +242,9 @@ void read_settings(const json& body, const json& base_properties, json& document
     uav_field("max_leg_km", {"leg_km", "max_leg_km"});
     uav_field("max_sortie_km", {"sortie_km", "max_sortie_km"});
     uav_field("speed_kmh", {"speed_kmh"});
+    uav_field("turnaround_min", {"turn_min", "turnaround_min"});
+    take("/round_minutes", {"round_min", "round_minutes"}, "round_minutes",
+         [&](const json& v) { document["round_minutes"] = v; });
     // The forest document needs a name; a GIS export rarely carries one.
     if (!document.contains("name")) document["name"] = "GeoJSON forest";
 }
@@ -267,9 +328,16 @@ std::optional<Frame> read_frame(FieldReader& reader, const json& base, const std
 
 struct RawFeature {
     std::string pointer;
-    std::optional<solver::Coord> at;
+    std::optional<solver::Coord> at;           // bases and points
+    std::vector<solver::Coord> ring;           // zones
     const json* properties;
 };
+
+bool is_polygon(const json& feature) {
+    if (!feature.contains("geometry") || !feature["geometry"].is_object()) return false;
+    const json type = feature["geometry"].value("type", json());
+    return type == "Polygon" || type == "MultiPolygon";
+}
 
 }  // namespace
 
@@ -283,17 +351,17 @@ solver::Forest parse_forest_geojson(std::string_view text, const InputLimits& li
     const auto geometry_crs = read_geometry_crs(reader, body);
 
     static const json kNoProperties = json::object();
-    std::optional<RawFeature> base;
-    std::vector<RawFeature> points;
+    std::vector<RawFeature> bases, zones, points;
     if (!body.contains("features")) {
         reader.fail("/features", "is required");
     } else if (!body["features"].is_array()) {
         reader.fail("/features", "must be an array of Feature objects");
-    } else if (body["features"].size() > limits.max_points + 1) {
+    } else if (body["features"].size() > limits.max_points + kMaxBasesAndZones) {
         throw ValidationError(422, "Forest too large",
                               {{"/features", "has " + std::to_string(body["features"].size()) +
                                                  " features; this server takes at most " +
-                                                 std::to_string(limits.max_points) + " points and the base"}});
+                                                 std::to_string(limits.max_points) + " points and " +
+                                                 std::to_string(kMaxBasesAndZones) + " bases and zones"}});
     } else {
         const json& features = body["features"];
         for (std::size_t k = 0; k < features.size(); ++k) {
@@ -305,7 +373,7 @@ solver::Forest parse_forest_geojson(std::string_view text, const InputLimits& li
             }
             if (auto type = reader.string(feature, pointer, "type", true); type && *type != "Feature")
                 reader.fail(pointer + "/type", "must be \"Feature\", not \"" + *type + "\"");
-            RawFeature raw{pointer, read_point_geometry(reader, feature, pointer), &kNoProperties};
+            RawFeature raw{pointer, std::nullopt, {}, &kNoProperties};
             if (feature.contains("properties") && !feature["properties"].is_null()) {
                 if (!feature["properties"].is_object()) {
                     reader.fail(pointer + "/properties", "must be an object");
@@ -314,50 +382,95 @@ solver::Forest parse_forest_geojson(std::string_view text, const InputLimits& li
                 raw.properties = &feature["properties"];
             }
             const json* role = property(*raw.properties, "role");
-            if (role && (!role->is_string() || (*role != "base" && *role != "point"))) {
-                reader.fail(pointer + "/properties/role", "must be \"base\" or \"point\" (or left empty for a point)");
+            if (role && (!role->is_string() || (*role != "base" && *role != "point" && *role != "zone"))) {
+                reader.fail(pointer + "/properties/role",
+                            "must be \"base\", \"zone\" or \"point\" (or left empty for a point or, with a "
+                            "Polygon, a zone)");
                 continue;
             }
-            if (role && *role == "base") {
-                if (base) {
-                    reader.fail(pointer + "/properties/role",
-                                "names a second base; a forest has one base station (the first is " + base->pointer + ")");
+            // A Polygon drawn in a GIS tool without a role is a no-fly zone.
+            if ((role && *role == "zone") || (!role && is_polygon(feature))) {
+                if (!is_polygon(feature)) {
+                    reader.fail(pointer + "/geometry", "must be a Polygon: the no-fly zone's outline");
                     continue;
                 }
-                base = std::move(raw);
-            } else {
-                points.push_back(std::move(raw));
+                if (auto ring = read_zone_geometry(reader, feature, pointer)) raw.ring = std::move(*ring);
+                zones.push_back(std::move(raw));
+                continue;
             }
+            raw.at = read_point_geometry(reader, feature, pointer);
+            (role && *role == "base" ? bases : points).push_back(std::move(raw));
         }
-        if (!base) reader.fail("/features", "needs one Point feature with properties.role = \"base\" (the base station)");
+        if (bases.empty())
+            reader.fail("/features", "needs a Point feature with properties.role = \"base\" (the base station)");
     }
     throw_if_any(std::move(errors), "Invalid GeoJSON forest");
 
     json document = json::object();
     SourceMap map;
-    map.base_feature = base->pointer;
-    read_settings(body, *base->properties, document, map);
-    auto frame = read_frame(reader, *base->properties, base->pointer, *geometry_crs, document);
-    map.fields["/crs"] = base->pointer + "/properties/crs";
-    map.fields["/origin"] = base->pointer + "/properties/origin_lon";
+    const RawFeature& first_base = bases.front();
+    map.base_feature = first_base.pointer;
+    read_settings(body, *first_base.properties, document, map);
+    auto frame = read_frame(reader, *first_base.properties, first_base.pointer, *geometry_crs, document);
+    map.fields["/crs"] = first_base.pointer + "/properties/crs";
+    map.fields["/origin"] = first_base.pointer + "/properties/origin_lon";
     throw_if_any(std::move(errors), "Invalid GeoJSON forest");
 
     // lon/lat -> the forest's coordinates in its document units (km / unit_km).
     const double unit_km = frame->reference.geo.projected.empty() ? 1 : frame->reference.geo.unit_km;
-    const auto place = [&](solver::Coord at, const std::string& pointer) -> std::optional<json> {
-        if (frame->from_lonlat) {
-            try {
-                at = frame->from_lonlat->from_lonlat(at);
-            } catch (const geo::CrsError& e) {
-                reader.fail(pointer + "/geometry/coordinates", e.what());
-                return std::nullopt;
-            }
-            at = {at.x / unit_km, at.y / unit_km};
+    const auto to_forest = [&](solver::Coord at, const std::string& pointer) -> std::optional<solver::Coord> {
+        if (!frame->from_lonlat) return at;
+        try {
+            at = frame->from_lonlat->from_lonlat(at);
+        } catch (const geo::CrsError& e) {
+            reader.fail(pointer, e.what());
+            return std::nullopt;
         }
-        return json{{frame->x_key, at.x}, {frame->y_key, at.y}};
+        return solver::Coord{at.x / unit_km, at.y / unit_km};
     };
-    if (base->at)
-        if (auto at = place(*base->at, base->pointer)) document["base"] = *at;
+    const auto place = [&](solver::Coord at, const std::string& pointer) -> std::optional<json> {
+        const auto placed = to_forest(at, pointer + "/geometry/coordinates");
+        if (!placed) return std::nullopt;
+        return json{{frame->x_key, placed->x}, {frame->y_key, placed->y}};
+    };
+    // One unnamed base (or one named "base") is the paper's single base station.
+    const json* first_name = property(*first_base.properties, "name");
+    if (bases.size() == 1 && (!first_name || (first_name->is_string() && first_name->get<std::string>() == solver::kSingleBaseName))) {
+        json base = json::object();
+        if (first_base.at)
+            if (auto at = place(*first_base.at, first_base.pointer)) base = *at;
+        if (const json* uavs = property(*first_base.properties, "uavs")) base["uavs"] = integral(*uavs);
+        document["base"] = std::move(base);
+    } else {
+        json bases_json = json::array();
+        for (const RawFeature& raw : bases) {
+            json base = json::object();
+            if (const json* name = property(*raw.properties, "name")) base["name"] = *name;
+            else reader.fail(raw.pointer + "/properties/name", "is required for each base of a forest with several bases");
+            if (const json* uavs = property(*raw.properties, "uavs")) base["uavs"] = integral(*uavs);
+            if (raw.at)
+                if (auto at = place(*raw.at, raw.pointer)) base.update(*at);
+            map.base_features.push_back(raw.pointer);
+            bases_json.push_back(std::move(base));
+        }
+        document["bases"] = std::move(bases_json);
+    }
+    if (!zones.empty()) {
+        json zones_json = json::array();
+        for (std::size_t i = 0; i < zones.size(); ++i) {
+            const RawFeature& raw = zones[i];
+            // A zone drawn without a name gets one from its place in the collection.
+            const json* name = property(*raw.properties, "name");
+            json polygon = json::array();
+            for (std::size_t c = 0; c < raw.ring.size(); ++c)
+                if (auto corner = to_forest(raw.ring[c], raw.pointer + "/geometry/coordinates/0/" + std::to_string(c)))
+                    polygon.push_back(json::array({corner->x, corner->y}));
+            map.zone_features.push_back(raw.pointer);
+            zones_json.push_back({{"name", name ? *name : json("zone " + std::to_string(i + 1))},
+                                  {"polygon", std::move(polygon)}});
+        }
+        document["no_fly"] = std::move(zones_json);
+    }
     json points_json = json::array();
     for (const RawFeature& raw : points) {
         json point = json::object();

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
+#include "api/flights.h"
 #include "solver/geometry.h"
 #include "solver/plan.h"
 
@@ -59,7 +61,9 @@ const char* round_colour(std::size_t round) { return kRoundColours[round % kRoun
 class Projection {
   public:
     Projection(const solver::Forest& forest, double max_height_px) {
-        std::vector<Coord> all{forest.bases.front().at};
+        std::vector<Coord> all;
+        for (const auto& base : forest.bases) all.push_back(base.at);
+        for (const auto& zone : forest.no_fly) all.insert(all.end(), zone.ring.begin(), zone.ring.end());
         for (const auto& p : forest.points) all.push_back(p.at);
         double lo_x = all[0].x, hi_x = lo_x, lo_y = all[0].y, hi_y = lo_y;
         for (const Coord& c : all) {
@@ -134,6 +138,8 @@ const char* kStyle =
     ".high path{fill:#222;stroke:#fff;stroke-width:1}"
     ".low circle{fill:#fff;stroke:#222;stroke-width:1.5}"
     ".base rect{fill:#ffd400;stroke:#222;stroke-width:2}"
+    ".zone{fill:#d62728;fill-opacity:.14;stroke:#d62728;stroke-width:1.5;stroke-dasharray:4 2}"
+    ".turnaround{fill:#ccc}.window{stroke:#d62728;stroke-width:1.5;stroke-dasharray:5 3}"
     ".axis{stroke:#222;stroke-width:1}.grid{stroke:#ddd;stroke-width:1}"
     ".tick{font-size:11px}.curve{fill:none;stroke:#1f77b4;stroke-width:2}"
     "</style>";
@@ -174,8 +180,33 @@ void draw_marks(std::ostringstream& out, const solver::Forest& forest, const Pro
                 << xml_escape(point.name) << "</text>";
         out << "</g>\n";
     }
-    out << "</g>\n<g class=\"base\"><title>Base station</title>" << base_mark(p.u(forest.bases.front().at), p.v(forest.bases.front().at))
-        << "</g>\n";
+    out << "</g>\n";
+    if (!solver::has_fleet_fields(forest)) {
+        out << "<g class=\"base\"><title>Base station</title>"
+            << base_mark(p.u(forest.bases.front().at), p.v(forest.bases.front().at)) << "</g>\n";
+        return;
+    }
+    for (const auto& base : forest.bases) {
+        const double u = p.u(base.at), v = p.v(base.at);
+        out << "<g class=\"base\" data-name=\"" << xml_escape(base.name) << "\" data-uavs=\"" << base.uavs
+            << "\"><title>Base " << xml_escape(base.name) << " (" << base.uavs << (base.uavs == 1 ? " UAV" : " UAVs")
+            << ")</title>" << base_mark(u, v) << "<text class=\"label\" x=\"" << px(u + 9) << "\" y=\"" << px(v + 14)
+            << "\" font-weight=\"bold\">" << xml_escape(base.name) << "</text></g>\n";
+    }
+}
+
+// The no-fly zones, shaded, each with its name as a <title>.
+void draw_zones(std::ostringstream& out, const solver::Forest& forest, const Projection& p) {
+    if (forest.no_fly.empty()) return;
+    out << "<g class=\"zones\">\n";
+    for (const auto& zone : forest.no_fly) {
+        std::string d;
+        for (std::size_t k = 0; k < zone.ring.size(); ++k)
+            d += (k == 0 ? move_to : line_to)(p.u(zone.ring[k]), p.v(zone.ring[k]));
+        out << "<path class=\"zone\" data-name=\"" << xml_escape(zone.name) << "\" d=\"" << d << "Z\"><title>No-fly zone "
+            << xml_escape(zone.name) << "</title></path>\n";
+    }
+    out << "</g>\n";
 }
 
 // A bar of a round number of km, about a fifth of the map wide, bottom left; and for
@@ -232,83 +263,6 @@ std::size_t sortie_count(const solver::Plan& plan) {
     return n;
 }
 
-std::string draw_map(const solver::Forest& forest, const solver::Plan* plan) {
-    const std::size_t legend_rows = plan ? plan->rounds.size() + 2 : 2;
-    const Projection p(forest, 1000);
-    const double height = p.map_bottom() + 12 + kLegendRowPx * static_cast<double>(legend_rows) + 8;
-    std::string title = (plan ? "Route of " : "Forest ") + forest.name;
-    if (plan) title += ": " + km_text(plan->total_km) + " over " + std::to_string(plan->rounds.size()) + " rounds";
-    std::ostringstream out;
-    out << svg_open(height, title, p.data_attributes(forest.crs) + " class=\"" + (plan ? "route" : "forest") + "\"");
-    out << "<rect class=\"frame\" x=\"" << px(kMarginPx) << "\" y=\"" << px(kMarginPx) << "\" width=\""
-        << px(kWidthPx - 2 * kMarginPx) << "\" height=\"" << px(p.map_bottom() - kMarginPx)
-        << "\" fill=\"#f4f8f1\" stroke=\"#cdd8c6\"/>\n";
-
-    if (plan) {
-        const auto at = [&](int node) -> Coord {
-            return node == 0 ? forest.bases.front().at : forest.points[static_cast<std::size_t>(node - 1)].at;
-        };
-        out << "<g class=\"sorties\">\n";
-        for (std::size_t r = 0; r < plan->rounds.size(); ++r) {
-            const auto& sorties = plan->rounds[r].sorties;
-            out << "<g class=\"round\" data-round=\"" << r + 1 << "\" stroke=\"" << round_colour(r) << "\" fill=\""
-                << round_colour(r) << "\">\n";
-            for (std::size_t s = 0; s < sorties.size(); ++s) {
-                std::vector<int> nodes{0};
-                nodes.insert(nodes.end(), sorties[s].stops.begin(), sorties[s].stops.end());
-                std::string d = move_to(p.u(forest.bases.front().at), p.v(forest.bases.front().at));
-                std::string arrows;
-                for (std::size_t k = 0; k < nodes.size(); ++k) {
-                    const Coord a = at(nodes[k]), b = at(k + 1 < nodes.size() ? nodes[k + 1] : 0);
-                    if (k + 1 < nodes.size()) d += line_to(p.u(b), p.v(b));
-                    arrows += arrowhead(p.u(a), p.v(a), p.u(b), p.v(b));
-                }
-                out << "<g class=\"sortie-group\" data-round=\"" << r + 1 << "\" data-sortie=\"" << s + 1
-                    << "\"><title>Round " << r + 1 << ", sortie " << s + 1 << ": " << km_text(sorties[s].km) << ", "
-                    << sorties[s].stops.size() << " stops</title><path class=\"sortie\" d=\"" << d << "Z\"";
-                if (s > 0) out << " stroke-dasharray=\"" << kSortieDashes[(s - 1) % kSortieDashes.size()] << "\"";
-                out << "/><g class=\"arrows\" stroke=\"none\">" << arrows << "</g></g>\n";
-            }
-            out << "</g>\n";
-        }
-        out << "</g>\n";
-    }
-    draw_marks(out, forest, p);
-    draw_scale(out, p, forest.crs);
-
-    double y = p.map_bottom() + 12 + 15;
-    if (plan) {
-        for (std::size_t r = 0; r < plan->rounds.size(); ++r, y += kLegendRowPx) {
-            const auto& round = plan->rounds[r];
-            out << "<g class=\"legend round-legend\" data-round=\"" << r + 1 << "\"><path d=\"M" << px(kMarginPx + 8)
-                << ' ' << px(y - 4) << "h26\" stroke=\"" << round_colour(r)
-                << "\" stroke-width=\"3\"/><text x=\"" << px(kMarginPx + 42) << "\" y=\"" << px(y) << "\">Round "
-                << r + 1 << ": " << km_text(round.km) << " in " << round.sorties.size()
-                << (round.sorties.size() == 1 ? " sortie" : " sorties");
-            if (const auto minutes = solver::flight_minutes(round.km, forest.uav)) out << ", " << fixed(*minutes, 0) << " min";
-            if (round.sorties.size() > 1 && round.sorties.size() <= 6) {
-                out << " (";
-                for (std::size_t s = 0; s < round.sorties.size(); ++s)
-                    out << (s ? " + " : "") << fixed(round.sorties[s].km, 1);
-                out << ")";
-            }
-            out << "</text></g>\n";
-        }
-        out << "<text class=\"legend total\" x=\"" << px(kMarginPx + 42) << "\" y=\"" << px(y)
-            << "\" font-weight=\"bold\" data-total-km=\"" << precise(plan->total_km) << "\">Total: "
-            << km_text(plan->total_km) << " (" << sortie_count(*plan) << " sorties)</text>\n";
-    } else {
-        std::size_t high = 0;
-        for (const auto& point : forest.points) high += point.level == solver::Level::high;
-        out << "<text class=\"legend\" x=\"" << px(kMarginPx + 8) << "\" y=\"" << px(y) << "\">" << high
-            << " high and " << forest.points.size() - high << " low points, " << forest.rounds
-            << (forest.rounds == 1 ? " round" : " rounds") << " a day</text>\n";
-    }
-    draw_mark_legend(out, y + kLegendRowPx);
-    out << "</svg>\n";
-    return out.str();
-}
-
 // Ticks 1-2-5 apart covering [lo, hi].
 std::vector<double> ticks(double lo, double hi, int target) {
     const double step = nice_ceil((hi - lo) / target);
@@ -320,6 +274,233 @@ std::vector<double> ticks(double lo, double hi, int target) {
 std::string tick_text(double value, double step) {
     const int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
     return fixed(value, decimals);
+}
+
+// Who flies when in each round: a row per UAV with a bar per sortie and the turnarounds
+// between them, minutes from the round's start (km / speed_kmh); without a speed, bars
+// scaled by km and no turnarounds (their length in km is unknown).
+class Timeline {
+  public:
+    static constexpr double kRowPx = 16, kHeadPx = 26, kAxisPx = 34, kLabelPx = 150;
+
+    Timeline(const solver::Forest& forest, const solver::Plan& plan) : forest_(forest), plan_(plan) {
+        timed_ = forest.uav.speed_kmh.has_value();
+        for (std::size_t r = 0; r < plan.rounds.size(); ++r)
+            for (std::size_t b = 0; b < forest.bases.size(); ++b)
+                for (int uav = 1; uav <= forest.bases[b].uavs; ++uav) {
+                    Row row{r, static_cast<int>(b), uav, {}};
+                    double at = 0;
+                    const auto& sorties = plan.rounds[r].sorties;
+                    for (std::size_t s = 0; s < sorties.size(); ++s) {
+                        if (sorties[s].base != row.base || sorties[s].uav != uav) continue;
+                        if (!row.bars.empty() && timed_) {
+                            const double gap = forest.uav.turnaround_min.value_or(0);
+                            if (gap > 0) row.bars.push_back({at, gap, -1});
+                            at += gap;
+                        }
+                        const double length = timed_ ? *solver::flight_minutes(sorties[s].km, forest.uav) : sorties[s].km;
+                        row.bars.push_back({at, length, static_cast<int>(s)});
+                        at += length;
+                    }
+                    span_ = std::max(span_, at);
+                    rows_.push_back(std::move(row));
+                }
+        if (timed_ && forest.round_minutes) span_ = std::max(span_, *forest.round_minutes);
+        if (span_ <= 0) span_ = 1;
+    }
+
+    double height() const {
+        return kHeadPx + static_cast<double>(plan_.rounds.size()) * kRowPx +
+               static_cast<double>(rows_.size()) * kRowPx + kAxisPx;
+    }
+
+    void draw(std::ostringstream& out, double top) const {
+        const double left = kMarginPx + kLabelPx, right = kWidthPx - kMarginPx - 12;
+        const auto x = [&](double value) { return left + value / span_ * (right - left); };
+        out << "<g class=\"timeline\" data-unit=\"" << (timed_ ? "min" : "km") << "\">\n<text class=\"legend\" x=\""
+            << px(kMarginPx + 8) << "\" y=\"" << px(top + 16) << "\" font-weight=\"bold\">"
+            << (timed_ ? "Round timeline: minutes from the round's start (grey: turnaround)"
+                       : "Round timeline by km: the forest has no speed_kmh, so no minutes and no turnarounds")
+            << "</text>\n";
+        double y = top + kHeadPx;
+        std::size_t round = static_cast<std::size_t>(-1);
+        for (const Row& row : rows_) {
+            if (row.round != round) {
+                round = row.round;
+                out << "<text class=\"legend\" x=\"" << px(kMarginPx + 8) << "\" y=\"" << px(y + 12) << "\">Round "
+                    << round + 1 << "</text>\n";
+                y += kRowPx;
+            }
+            out << "<g class=\"timeline-row\" data-round=\"" << row.round + 1 << "\" data-base=\""
+                << xml_escape(forest_.bases[static_cast<std::size_t>(row.base)].name) << "\" data-uav=\"" << row.uav
+                << "\"><text class=\"tick\" x=\"" << px(kMarginPx + 20) << "\" y=\"" << px(y + 11) << "\">"
+                << xml_escape(uav_label(forest_, row.base, row.uav)) << "</text><path class=\"grid\" d=\"M" << px(left)
+                << ' ' << px(y + 13.5) << "H" << px(right) << "\"/>";
+            for (const Bar& bar : row.bars) {
+                out << "<rect class=\"" << (bar.sortie < 0 ? "turnaround" : "flight") << "\" x=\"" << px(x(bar.start))
+                    << "\" y=\"" << px(y + 3) << "\" width=\"" << px(std::max(1.0, x(bar.start + bar.length) - x(bar.start)))
+                    << "\" height=\"10\"";
+                if (bar.sortie >= 0) {
+                    const auto& sortie = plan_.rounds[row.round].sorties[static_cast<std::size_t>(bar.sortie)];
+                    out << " fill=\"" << flight_colour(uav_key(forest_, sortie)) << "\" data-sortie=\"" << bar.sortie + 1
+                        << "\"><title>Round " << row.round + 1 << ", sortie " << bar.sortie + 1 << ": "
+                        << km_text(sortie.km);
+                } else {
+                    out << "><title>turnaround";
+                }
+                out << (timed_ ? ", " + fixed(bar.start, 0) + "-" + fixed(bar.start + bar.length, 0) + " min" : "")
+                    << "</title></rect>";
+            }
+            out << "</g>\n";
+            y += kRowPx;
+        }
+        if (timed_ && forest_.round_minutes)
+            out << "<path class=\"window\" d=\"M" << px(x(*forest_.round_minutes)) << ' ' << px(top + kHeadPx) << "V"
+                << px(y) << "\"><title>round window: " << fixed(*forest_.round_minutes, 0) << " min</title></path>\n";
+        const double step = nice_ceil(span_ / 8);
+        for (double t = 0; t <= span_ * (1 + 1e-9); t += step)
+            out << "<path class=\"axis\" d=\"M" << px(x(t)) << ' ' << px(y) << "v4\"/><text class=\"tick\" x=\""
+                << px(x(t)) << "\" y=\"" << px(y + 16) << "\" text-anchor=\"middle\">" << tick_text(t, step) << "</text>";
+        out << "<text class=\"tick\" x=\"" << px(right) << "\" y=\"" << px(y + 30) << "\" text-anchor=\"end\">"
+            << (timed_ ? "minutes" : "km") << "</text>\n</g>\n";
+    }
+
+  private:
+    struct Bar {
+        double start, length;
+        int sortie;  // index in its round; -1 for a turnaround
+    };
+    struct Row {
+        std::size_t round;
+        int base, uav;
+        std::vector<Bar> bars;
+    };
+    const solver::Forest& forest_;
+    const solver::Plan& plan_;
+    bool timed_ = false;
+    double span_ = 0;
+    std::vector<Row> rows_;
+};
+
+// The sorties over the map: a closed path along each flown polyline, arrowheads on its
+// segments; coloured by UAV where the forest has several, else by round.
+void draw_sorties(std::ostringstream& out, const solver::Forest& forest, const solver::Plan& plan,
+                  const Projection& p) {
+    const bool by_uav = uav_count(forest) > 1;
+    out << "<g class=\"sorties\">\n";
+    for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
+        const auto& sorties = plan.rounds[r].sorties;
+        out << "<g class=\"round\" data-round=\"" << r + 1 << "\"";
+        if (!by_uav) out << " stroke=\"" << round_colour(r) << "\" fill=\"" << round_colour(r) << "\"";
+        out << ">\n";
+        for (std::size_t s = 0; s < sorties.size(); ++s) {
+            const Flight flight = flight_of(forest, sorties[s]);
+            std::string d, arrows;
+            for (std::size_t k = 0; k + 1 < flight.size(); ++k) {
+                const Coord a = flight[k].at, b = flight[k + 1].at;
+                d += (k == 0 ? move_to : line_to)(p.u(a), p.v(a));
+                arrows += arrowhead(p.u(a), p.v(a), p.u(b), p.v(b));
+            }
+            out << "<g class=\"sortie-group\" data-round=\"" << r + 1 << "\" data-sortie=\"" << s + 1;
+            if (by_uav) {
+                const char* colour = flight_colour(uav_key(forest, sorties[s]));
+                out << "\" data-base=\"" << xml_escape(base_of(forest, sorties[s]).name) << "\" data-uav=\""
+                    << sorties[s].uav << "\" stroke=\"" << colour << "\" fill=\"" << colour;
+            }
+            out << "\"><title>Round " << r + 1 << ", sortie " << s + 1;
+            if (solver::has_fleet_fields(forest)) out << " (" << xml_escape(uav_label(forest, sorties[s].base, sorties[s].uav)) << ")";
+            out << ": " << km_text(sorties[s].km) << ", " << sorties[s].stops.size() << " stops</title><path class=\"sortie\" d=\""
+                << d << "Z\"";
+            // Several UAVs: the colour tells the UAV, the dashes the round; one UAV: the
+            // colour tells the round, the dashes its sorties apart.
+            const std::size_t dash = by_uav ? r : s;
+            if (dash > 0) out << " stroke-dasharray=\"" << kSortieDashes[(dash - 1) % kSortieDashes.size()] << "\"";
+            out << "/><g class=\"arrows\" stroke=\"none\">" << arrows << "</g></g>\n";
+        }
+        out << "</g>\n";
+    }
+    out << "</g>\n";
+}
+
+// One swatch per UAV, four to a row.
+constexpr int kUavsPerLegendRow = 4;
+int uav_legend_rows(const solver::Forest& forest) {
+    return uav_count(forest) > 1 ? (uav_count(forest) + kUavsPerLegendRow - 1) / kUavsPerLegendRow : 0;
+}
+void draw_uav_legend(std::ostringstream& out, const solver::Forest& forest, double y) {
+    int key = 0;
+    for (std::size_t b = 0; b < forest.bases.size(); ++b)
+        for (int uav = 1; uav <= forest.bases[b].uavs; ++uav, ++key) {
+            const double x = kMarginPx + 8 + (key % kUavsPerLegendRow) * 190.0;
+            const double row_y = y + (key / kUavsPerLegendRow) * kLegendRowPx;
+            out << "<g class=\"legend uav-legend\" data-base=\"" << xml_escape(forest.bases[b].name) << "\" data-uav=\""
+                << uav << "\"><path d=\"M" << px(x) << ' ' << px(row_y - 4) << "h26\" stroke=\"" << flight_colour(key)
+                << "\" stroke-width=\"3\"/><text x=\"" << px(x + 32) << "\" y=\"" << px(row_y) << "\">"
+                << xml_escape(uav_label(forest, static_cast<int>(b), uav)) << "</text></g>\n";
+        }
+}
+
+std::string draw_map(const solver::Forest& forest, const solver::Plan* plan) {
+    const bool by_uav = uav_count(forest) > 1;
+    const int uav_rows = plan ? uav_legend_rows(forest) : 0;
+    const std::size_t legend_rows = (plan ? plan->rounds.size() + 2 : 2) + static_cast<std::size_t>(uav_rows);
+    const Projection p(forest, 1000);
+    std::optional<Timeline> timeline;
+    if (plan && solver::has_fleet_fields(forest)) timeline.emplace(forest, *plan);
+    const double legend_bottom = p.map_bottom() + 12 + kLegendRowPx * static_cast<double>(legend_rows) + 8;
+    const double height = legend_bottom + (timeline ? timeline->height() : 0);
+    std::string title = (plan ? "Route of " : "Forest ") + forest.name;
+    if (plan) title += ": " + km_text(plan->total_km) + " over " + std::to_string(plan->rounds.size()) + " rounds";
+    std::ostringstream out;
+    out << svg_open(height, title, p.data_attributes(forest.crs) + " class=\"" + (plan ? "route" : "forest") + "\"");
+    out << "<rect class=\"frame\" x=\"" << px(kMarginPx) << "\" y=\"" << px(kMarginPx) << "\" width=\""
+        << px(kWidthPx - 2 * kMarginPx) << "\" height=\"" << px(p.map_bottom() - kMarginPx)
+        << "\" fill=\"#f4f8f1\" stroke=\"#cdd8c6\"/>\n";
+    draw_zones(out, forest, p);
+    if (plan) draw_sorties(out, forest, *plan, p);
+    draw_marks(out, forest, p);
+    draw_scale(out, p, forest.crs);
+
+    double y = p.map_bottom() + 12 + 15;
+    if (plan) {
+        for (std::size_t r = 0; r < plan->rounds.size(); ++r, y += kLegendRowPx) {
+            const auto& round = plan->rounds[r];
+            out << "<g class=\"legend round-legend\" data-round=\"" << r + 1 << "\"><path d=\"M" << px(kMarginPx + 8)
+                << ' ' << px(y - 4) << "h26\" stroke=\"" << (by_uav ? "#555" : round_colour(r)) << "\" stroke-width=\"3\"";
+            if (by_uav && r > 0) out << " stroke-dasharray=\"" << kSortieDashes[(r - 1) % kSortieDashes.size()] << "\"";
+            out << "/><text x=\"" << px(kMarginPx + 42) << "\" y=\"" << px(y) << "\">Round "
+                << r + 1 << ": " << km_text(round.km) << " in " << round.sorties.size()
+                << (round.sorties.size() == 1 ? " sortie" : " sorties");
+            if (const auto minutes = solver::flight_minutes(round.km, forest.uav)) out << ", " << fixed(*minutes, 0) << " min";
+            if (round.sorties.size() > 1 && round.sorties.size() <= 6) {
+                out << " (";
+                for (std::size_t s = 0; s < round.sorties.size(); ++s)
+                    out << (s ? " + " : "") << fixed(round.sorties[s].km, 1);
+                out << ")";
+            }
+            out << "</text></g>\n";
+        }
+        if (uav_rows > 0) {
+            draw_uav_legend(out, forest, y);
+            y += kLegendRowPx * uav_rows;
+        }
+        out << "<text class=\"legend total\" x=\"" << px(kMarginPx + 42) << "\" y=\"" << px(y)
+            << "\" font-weight=\"bold\" data-total-km=\"" << precise(plan->total_km) << "\">Total: "
+            << km_text(plan->total_km) << " (" << sortie_count(*plan) << " sorties)</text>\n";
+    } else {
+        std::size_t high = 0;
+        for (const auto& point : forest.points) high += point.level == solver::Level::high;
+        out << "<text class=\"legend\" x=\"" << px(kMarginPx + 8) << "\" y=\"" << px(y) << "\">" << high
+            << " high and " << forest.points.size() - high << " low points, " << forest.rounds
+            << (forest.rounds == 1 ? " round" : " rounds") << " a day";
+        if (forest.bases.size() > 1) out << ", " << forest.bases.size() << " bases with " << uav_count(forest) << " UAVs";
+        if (!forest.no_fly.empty()) out << ", " << forest.no_fly.size() << (forest.no_fly.size() == 1 ? " no-fly zone" : " no-fly zones");
+        out << "</text>\n";
+    }
+    draw_mark_legend(out, y + kLegendRowPx);
+    if (timeline) timeline->draw(out, legend_bottom);
+    out << "</svg>\n";
+    return out.str();
 }
 
 }  // namespace

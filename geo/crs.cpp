@@ -132,7 +132,9 @@ solver::Forest wgs84_view(const solver::Forest& forest) {
     solver::Forest view = forest;
     view.crs = solver::Crs::wgs84;
     view.geo = {};
-    view.bases.front().at = transform.to_lonlat(forest.bases.front().at);
+    for (auto& base : view.bases) base.at = transform.to_lonlat(base.at);
+    for (auto& zone : view.no_fly)
+        for (auto& corner : zone.ring) corner = transform.to_lonlat(corner);
     for (auto& point : view.points) point.at = transform.to_lonlat(point.at);
     return view;
 }

@@ -179,8 +179,9 @@ TEST(GeoJson, MalformedCollectionsAre400WithPointersIntoTheBody) {
         "coordinates":[[1,2],[3,4]]},"properties":{"name":"A","level":"high"}})"));
     EXPECT_TRUE(t.has("/features/1/geometry/type"));
 
+    // Several bases are a fleet: each needs its name.
     t = errors_of(collection(base_feature() + "," + base_feature()));
-    EXPECT_TRUE(t.has("/features/1/properties/role"));
+    EXPECT_TRUE(t.has("/features/0/properties/name") && t.has("/features/1/properties/name"));
 
     t = errors_of(collection(base_feature() + R"(,{"type":"Feature","geometry":{"type":"Point",
         "coordinates":[8.4,48.6]},"properties":{"name":"A","levle":"high"}})"));

@@ -156,5 +156,87 @@ TEST(Svg, ConvergenceCopesWithEmptyAndFlatHistories) {
     }
 }
 
+// How often `needle` occurs in `text`.
+int occurrences(const std::string& text, const std::string& needle) {
+    int n = 0;
+    for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+    return n;
+}
+
+// The d attribute of the sortie path of round r, sortie s.
+std::string sortie_d(const std::string& svg, int round, int sortie) {
+    const std::string group = "data-round=\"" + std::to_string(round) + "\" data-sortie=\"" + std::to_string(sortie) + "\"";
+    const std::size_t at = svg.find("class=\"sortie\" d=\"", svg.find(group));
+    const std::size_t start = at + 18;
+    return svg.substr(start, svg.find('"', start) - start);
+}
+
+TEST(Svg, FleetRouteShadesZonesNamesBasesAndColoursEachUav) {
+    const solver::Forest forest = testing::fleet_forest();
+    const solver::Plan plan = testing::fleet_plan(forest);
+    const std::string text = route_svg(forest, plan);
+    const auto svg = parse_xml(text, {"text", "title"});
+    EXPECT_EQ(count_of(svg, "path.zone"), 1);
+    EXPECT_EQ(count_of(svg, "g.base"), 3);  // north and south; the legend's
+    EXPECT_EQ(count_of(svg, "path.sortie"), 6);
+    EXPECT_EQ(count_of(svg, "g.round"), 2);
+    EXPECT_EQ(count_of(svg, "g.uav-legend"), 3);
+    bool north = false, south = false, zone = false;
+    for (const auto& t : svg["texts"]["text"]) north = north || t == "north", south = south || t == "south";
+    for (const auto& t : svg["texts"]["title"]) zone = zone || t == "No-fly zone airfield";
+    EXPECT_TRUE(north && south && zone);
+    // One colour per UAV, the same in both rounds: north's UAV 1 flies three sorties.
+    EXPECT_EQ(occurrences(text, "data-base=\"north\" data-uav=\"1\" stroke=\"#1f77b4\""), 3);
+    EXPECT_EQ(occurrences(text, "data-base=\"north\" data-uav=\"2\" stroke=\"#d62728\""), 1);
+    EXPECT_EQ(occurrences(text, "data-base=\"south\" data-uav=\"1\" stroke=\"#2ca02c\""), 2);
+    // The detour: base, L1, two corners, L2, back (closed by Z).
+    const std::string d = sortie_d(text, 1, 2);
+    EXPECT_EQ(occurrences(d, "L"), 4) << d;
+    EXPECT_EQ(d.back(), 'Z');
+    EXPECT_EQ(occurrences(sortie_d(text, 1, 1), "L"), 1);
+}
+
+TEST(Svg, FleetTimelineHasABarPerSortieAndTheTurnarounds) {
+    solver::Forest forest = testing::fleet_forest();
+    const solver::Plan plan = testing::fleet_plan(forest);
+    const std::string text = route_svg(forest, plan);
+    const auto svg = parse_xml(text);
+    EXPECT_EQ(count_of(svg, "g.timeline"), 1);
+    EXPECT_EQ(count_of(svg, "g.timeline-row"), 6);  // 2 rounds x 3 UAVs
+    EXPECT_EQ(count_of(svg, "rect.flight"), 6);
+    EXPECT_EQ(count_of(svg, "rect.turnaround"), 1);  // north's UAV 1 in round 2
+    EXPECT_EQ(count_of(svg, "path.window"), 1);
+    EXPECT_NE(text.find("data-unit=\"min\""), std::string::npos);
+    // The turnaround sits between the two sorties: it starts where the first ends.
+    const double first_min = plan.rounds[1].sorties[0].km / 54 * 60;
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "<title>turnaround, %.0f-%.0f min</title>", first_min, first_min + 10);
+    EXPECT_NE(text.find(expected), std::string::npos) << expected;
+
+    forest.uav.speed_kmh.reset();
+    forest.round_minutes.reset();
+    const std::string by_km = route_svg(forest, plan);
+    const auto parsed = parse_xml(by_km);
+    EXPECT_EQ(count_of(parsed, "rect.flight"), 6);
+    EXPECT_EQ(count_of(parsed, "rect.turnaround"), 0);
+    EXPECT_NE(by_km.find("data-unit=\"km\""), std::string::npos);
+    EXPECT_NE(by_km.find("no speed_kmh"), std::string::npos);
+}
+
+TEST(Svg, FleetForestMapShowsBasesAndZones) {
+    const auto svg = parse_xml(forest_svg(testing::fleet_forest()));
+    EXPECT_EQ(count_of(svg, "g.base"), 3);
+    EXPECT_EQ(count_of(svg, "path.zone"), 1);
+    EXPECT_EQ(count_of(svg, "g.timeline"), 0);
+}
+
+TEST(Svg, SingleBaseRouteHasNoTimelineAndRoundColours) {
+    const solver::Forest forest = load_forest("bench/instances/case1-s01.json");
+    const auto svg = parse_xml(route_svg(forest, simple_plan(forest)));
+    EXPECT_EQ(count_of(svg, "g.timeline"), 0);
+    EXPECT_EQ(count_of(svg, "g.uav-legend"), 0);
+    EXPECT_EQ(count_of(svg, "path.zone"), 0);
+}
+
 }  // namespace
 }  // namespace lookout::api

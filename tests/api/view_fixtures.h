@@ -12,6 +12,7 @@
 #include "tests/support/temp_dir.h"
 
 #include "api/forest_json.h"
+#include "solver/geometry.h"
 #include "solver/instance.h"
 #include "solver/plan.h"
 #include "solver/split.h"
@@ -59,6 +60,60 @@ inline solver::Forest tiny_planar_forest() {
                      {"L1", solver::Level::low, {1, 9}},
                      {"L<2>", solver::Level::low, {9, 9}}};
     return forest;
+}
+
+// A district near Freudenstadt: bases north (2 UAVs) and south (1 UAV), an airfield
+// no UAV may enter between L1 and L2, a speed, turnarounds and a round window.
+inline solver::Forest fleet_forest() {
+    solver::Forest forest;
+    forest.name = "fleet <district>";
+    forest.crs = solver::Crs::wgs84;
+    forest.bases = {{"north", {8.30, 48.60}, 2}, {"south", {8.30, 48.40}, 1}};
+    forest.rounds = 2;
+    forest.uav.speed_kmh = 54;
+    forest.uav.turnaround_min = 10;
+    forest.round_minutes = 120;
+    forest.no_fly = {{"airfield", {{8.35, 48.48}, {8.45, 48.48}, {8.45, 48.52}, {8.35, 48.52}}}};
+    forest.points = {{"H1", solver::Level::high, {8.50, 48.60}},
+                     {"H2", solver::Level::high, {8.50, 48.40}},
+                     {"L1", solver::Level::low, {8.25, 48.50}},
+                     {"L2", solver::Level::low, {8.55, 48.50}},
+                     {"L3", solver::Level::low, {8.20, 48.65}}};
+    return forest;
+}
+
+// The airfield's two northern corners, where north's UAV 2 turns from L1 to L2.
+inline const std::vector<solver::Coord> kFleetDetour = {{8.35, 48.52}, {8.45, 48.52}};
+
+// A hand-made plan of fleet_forest: round 1 north UAV 1 [H1], north UAV 2 [L1, L2] around
+// the airfield, south UAV 1 [H2]; round 2 north UAV 1 [H1] then [L3], south UAV 1 [H2].
+// Paths are given for every sortie, km are haversine along them.
+inline solver::Plan fleet_plan(const solver::Forest& forest) {
+    const auto at = [&](int node) { return forest.points[static_cast<std::size_t>(node - 1)].at; };
+    const auto sortie = [&](int base, int uav, std::vector<int> stops, std::vector<solver::Coord> detour = {}) {
+        solver::Sortie out;
+        out.base = base;
+        out.uav = uav;
+        out.stops = stops;
+        const solver::Coord home = forest.bases[static_cast<std::size_t>(base)].at;
+        out.path.push_back(home);
+        for (std::size_t k = 0; k < stops.size(); ++k) {
+            out.path.push_back(at(stops[k]));
+            if (k == 0) out.path.insert(out.path.end(), detour.begin(), detour.end());
+        }
+        out.path.push_back(home);
+        for (std::size_t k = 0; k + 1 < out.path.size(); ++k) out.km += solver::haversine_km(out.path[k], out.path[k + 1]);
+        return out;
+    };
+    solver::Plan plan;
+    plan.rounds.resize(2);
+    plan.rounds[0].sorties = {sortie(0, 1, {1}), sortie(0, 2, {3, 4}, kFleetDetour), sortie(1, 1, {2})};
+    plan.rounds[1].sorties = {sortie(0, 1, {1}), sortie(1, 1, {2}), sortie(0, 1, {5})};
+    for (auto& round : plan.rounds) {
+        for (const auto& s : round.sorties) round.km += s.km;
+        plan.total_km += round.km;
+    }
+    return plan;
 }
 
 // An XML document as parsed by an independent parser (Python's xml.dom.minidom):

@@ -1,0 +1,105 @@
+#include "api/flights.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <stdexcept>
+
+#include "geo/crs.h"
+
+namespace lookout::api {
+namespace {
+
+const solver::Point& point_of(const solver::Forest& forest, int node) {
+    if (node < 1 || node > static_cast<int>(forest.points.size()))
+        throw std::out_of_range("the forest has no point number " + std::to_string(node));
+    return forest.points[static_cast<std::size_t>(node - 1)];
+}
+
+// A path stores the stops' own coordinates; the tolerance only absorbs a decimal round
+// trip through a stored document.
+bool same_place(solver::Coord a, solver::Coord b) {
+    const double scale = std::max({1.0, std::fabs(a.x), std::fabs(a.y)});
+    return std::fabs(a.x - b.x) <= 1e-12 * scale && std::fabs(a.y - b.y) <= 1e-12 * scale;
+}
+
+}  // namespace
+
+const solver::Base& base_of(const solver::Forest& forest, const solver::Sortie& sortie) {
+    if (sortie.base < 0 || sortie.base >= static_cast<int>(forest.bases.size()))
+        throw std::out_of_range("the forest has no base number " + std::to_string(sortie.base));
+    return forest.bases[static_cast<std::size_t>(sortie.base)];
+}
+
+Flight flight_of(const solver::Forest& forest, const solver::Sortie& sortie) {
+    const solver::Coord home = base_of(forest, sortie).at;
+    Flight flight;
+    if (sortie.path.size() < 2) {
+        flight.push_back({home, 0});
+        for (int node : sortie.stops) flight.push_back({point_of(forest, node).at, node});
+        flight.push_back({home, 0});
+        return flight;
+    }
+    // Walk the path once: the next stop not yet reached is the only candidate, so a
+    // corner that happens to lie where a later stop lies stays a corner.
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < sortie.path.size(); ++k) {
+        const solver::Coord at = sortie.path[k];
+        const bool inner = k > 0 && k + 1 < sortie.path.size();
+        if (inner && next < sortie.stops.size() && same_place(at, point_of(forest, sortie.stops[next]).at)) {
+            flight.push_back({at, sortie.stops[next++]});
+        } else {
+            flight.push_back({at, 0});
+        }
+    }
+    return flight;
+}
+
+std::vector<std::vector<Flight>> lonlat_flights(const solver::Forest& forest, const solver::Plan& plan) {
+    const geo::LonLatTransform transform(forest);
+    std::vector<std::vector<Flight>> out;
+    for (const auto& round : plan.rounds) {
+        auto& flights = out.emplace_back();
+        for (const auto& sortie : round.sorties) {
+            Flight flight = flight_of(forest, sortie);
+            for (auto& vertex : flight) vertex.at = transform.to_lonlat(vertex.at);
+            flights.push_back(std::move(flight));
+        }
+    }
+    return out;
+}
+
+int uav_count(const solver::Forest& forest) {
+    int count = 0;
+    for (const auto& base : forest.bases) count += base.uavs;
+    return count;
+}
+
+int uav_key(const solver::Forest& forest, const solver::Sortie& sortie) {
+    int key = 0;
+    for (int b = 0; b < sortie.base && b < static_cast<int>(forest.bases.size()); ++b)
+        key += forest.bases[static_cast<std::size_t>(b)].uavs;
+    return key + sortie.uav - 1;
+}
+
+std::string uav_label(const solver::Forest& forest, int base, int uav) {
+    std::string label = "UAV " + std::to_string(uav);
+    if (forest.bases.size() > 1 && base >= 0 && base < static_cast<int>(forest.bases.size()))
+        label += " of " + forest.bases[static_cast<std::size_t>(base)].name;
+    return label;
+}
+
+const char* flight_colour(int key) {
+    static constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                               "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
+    constexpr int n = static_cast<int>(std::size(kColours));
+    return kColours[((key % n) + n) % n];
+}
+
+std::vector<solver::Coord> closed_ring(const solver::Zone& zone) {
+    std::vector<solver::Coord> ring = zone.ring;
+    if (!ring.empty() && !(ring.front() == ring.back())) ring.push_back(ring.front());
+    return ring;
+}
+
+}  // namespace lookout::api
