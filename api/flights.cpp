@@ -69,6 +69,13 @@ std::vector<std::vector<Flight>> lonlat_flights(const solver::Forest& forest, co
     return out;
 }
 
+Flight lonlat_flight(const solver::Forest& forest, const solver::Sortie& sortie) {
+    const geo::LonLatTransform transform(forest);
+    Flight flight = flight_of(forest, sortie);
+    for (auto& vertex : flight) vertex.at = transform.to_lonlat(vertex.at);
+    return flight;
+}
+
 int uav_count(const solver::Forest& forest) {
     int count = 0;
     for (const auto& base : forest.bases) count += base.uavs;

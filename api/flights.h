@@ -29,6 +29,9 @@ Flight flight_of(const solver::Forest& forest, const solver::Sortie& sortie);
 // the whole plan. The forest must have a place on Earth (geo::CrsError otherwise).
 std::vector<std::vector<Flight>> lonlat_flights(const solver::Forest& forest, const solver::Plan& plan);
 
+// One sortie's polyline in WGS84 lon/lat (a mission file's waypoints).
+Flight lonlat_flight(const solver::Forest& forest, const solver::Sortie& sortie);
+
 // The base the sortie flies from; std::out_of_range for one the forest lacks.
 const solver::Base& base_of(const solver::Forest& forest, const solver::Sortie& sortie);
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "api/flights.h"
 #include "api/svg.h"
 
 namespace lookout::api {
@@ -35,6 +36,40 @@ std::string extended_data(std::initializer_list<std::pair<const char*, std::stri
     return out + "</ExtendedData>";
 }
 
+// "#rrggbb" -> KML's aabbggrr, opaque.
+std::string kml_colour(const char* rgb) {
+    const std::string hex(rgb + 1);
+    return "ff" + hex.substr(4, 2) + hex.substr(2, 2) + hex.substr(0, 2);
+}
+
+// The bases: "Base station" for the paper's single base, else each by its name and UAVs.
+void write_bases(std::ostringstream& out, const solver::Forest& forest) {
+    const bool fleet = solver::has_fleet_fields(forest);
+    for (const auto& base : forest.bases) {
+        out << "<Placemark><name>" << (fleet ? xml_escape("Base " + base.name) : std::string("Base station"))
+            << "</name><styleUrl>#base</styleUrl>";
+        if (fleet)
+            out << extended_data({{"role", "base"}, {"name", base.name}, {"uavs", std::to_string(base.uavs)}});
+        else
+            out << extended_data({{"role", "base"}});
+        out << "<Point><coordinates>" << tuple(base.at, 0) << "</coordinates></Point></Placemark>\n";
+    }
+}
+
+// The no-fly zones as polygons on the ground, shaded red.
+void write_zones(std::ostringstream& out, const solver::Forest& forest) {
+    if (forest.no_fly.empty()) return;
+    out << "<Folder><name>No-fly zones</name>\n";
+    for (const auto& zone : forest.no_fly) {
+        out << "<Placemark><name>" << xml_escape(zone.name) << "</name><styleUrl>#zone</styleUrl>"
+            << extended_data({{"role", "zone"}}) << "<Polygon><tessellate>1</tessellate><outerBoundaryIs><LinearRing><coordinates>";
+        const auto ring = closed_ring(zone);
+        for (std::size_t k = 0; k < ring.size(); ++k) out << (k ? " " : "") << tuple(ring[k], 0);
+        out << "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n";
+    }
+    out << "</Folder>\n";
+}
+
 }  // namespace
 
 std::string route_kml(const solver::Forest& input, const solver::Plan& plan, const MissionOptions& options) {
@@ -42,6 +77,9 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
     const auto point_of = [&](int node) -> const solver::Point& {
         return forest.points[static_cast<std::size_t>(node - 1)];
     };
+    const auto flights = lonlat_flights(input, plan);
+    const bool fleet = solver::has_fleet_fields(forest);
+    const bool by_uav = uav_count(forest) > 1;
     std::ostringstream out;
     out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
         << "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n<name>" << xml_escape(forest.name)
@@ -58,9 +96,16 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
            "http://maps.google.com/mapfiles/kml/shapes/placemark_circle.png</href></Icon></IconStyle></Style>\n"
         << "<Style id=\"base\"><IconStyle><color>ffffffff</color><scale>1.4</scale><Icon><href>"
            "http://maps.google.com/mapfiles/kml/shapes/heliport.png</href></Icon></IconStyle></Style>\n";
-    out << "<Placemark><name>Base station</name><styleUrl>#base</styleUrl>" << extended_data({{"role", "base"}})
-        << "<Point><coordinates>" << tuple(forest.bases.front().at, 0)
-        << "</coordinates></Point></Placemark>\n";
+    // Several UAVs: one line colour per UAV, as in route.svg.
+    if (by_uav)
+        for (int key = 0; key < uav_count(forest); ++key)
+            out << "<Style id=\"uav-" << key + 1 << "\"><LineStyle><color>" << kml_colour(flight_colour(key))
+                << "</color><width>3</width></LineStyle></Style>\n";
+    if (!forest.no_fly.empty())
+        out << "<Style id=\"zone\"><LineStyle><color>ff2827d6</color><width>2</width></LineStyle><PolyStyle><color>"
+               "502827d6</color></PolyStyle></Style>\n";
+    write_bases(out, forest);
+    write_zones(out, forest);
     for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
         const auto& round = plan.rounds[r];
         out << "<Folder><name>Round " << r + 1 << "</name><description>" << number(round.km, "%.2f") << " km in "
@@ -69,17 +114,29 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
             const auto& sortie = round.sorties[s];
             std::string stops;
             for (int node : sortie.stops) stops += (stops.empty() ? "" : ", ") + point_of(node).name;
+            const std::string who = fleet ? uav_label(forest, sortie.base, sortie.uav) + ", " : "";
             out << "<Placemark><name>Round " << r + 1 << ", sortie " << s + 1 << "</name><description>"
-                << xml_escape(number(sortie.km, "%.2f") + " km: base, " + stops + ", base") << "</description><styleUrl>#round-"
-                << r + 1 << "</styleUrl>"
-                << extended_data({{"round", std::to_string(r + 1)},
-                                  {"sortie", std::to_string(s + 1)},
-                                  {"km", number(sortie.km, "%.3f")},
-                                  {"stops", std::to_string(sortie.stops.size())}})
-                << "<LineString><tessellate>1</tessellate><altitudeMode>relativeToGround</altitudeMode>"
-                << "<coordinates>" << tuple(forest.bases.front().at, 0);
-            for (int node : sortie.stops) out << ' ' << tuple(point_of(node).at, options.alt_m);
-            out << ' ' << tuple(forest.bases.front().at, 0) << "</coordinates></LineString></Placemark>\n";
+                << xml_escape(number(sortie.km, "%.2f") + " km: " + who + "base, " + stops + ", base") << "</description><styleUrl>#"
+                << (by_uav ? "uav-" + std::to_string(uav_key(forest, sortie) + 1) : "round-" + std::to_string(r + 1))
+                << "</styleUrl>";
+            if (fleet)
+                out << extended_data({{"round", std::to_string(r + 1)},
+                                      {"sortie", std::to_string(s + 1)},
+                                      {"base", base_of(forest, sortie).name},
+                                      {"uav", std::to_string(sortie.uav)},
+                                      {"km", number(sortie.km, "%.3f")},
+                                      {"stops", std::to_string(sortie.stops.size())}});
+            else
+                out << extended_data({{"round", std::to_string(r + 1)},
+                                      {"sortie", std::to_string(s + 1)},
+                                      {"km", number(sortie.km, "%.3f")},
+                                      {"stops", std::to_string(sortie.stops.size())}});
+            // Along the flown path: the base on the ground, stops and zone corners at altitude.
+            out << "<LineString><tessellate>1</tessellate><altitudeMode>relativeToGround</altitudeMode><coordinates>";
+            const Flight& flight = flights[r][s];
+            for (std::size_t k = 0; k < flight.size(); ++k)
+                out << (k ? " " : "") << tuple(flight[k].at, k == 0 || k + 1 == flight.size() ? 0 : options.alt_m);
+            out << "</coordinates></LineString></Placemark>\n";
         }
         out << "</Folder>\n";
     }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "api/flights.h"
 #include "geo/crs.h"
 
 namespace lookout::api {
@@ -32,8 +33,16 @@ const solver::Sortie& find_sortie(const solver::Plan& plan, int round, int sorti
     return sorties[static_cast<std::size_t>(sortie - 1)];
 }
 
-solver::Coord stop_at(const solver::Forest& forest, int node) {
-    return forest.points[static_cast<std::size_t>(node - 1)].at;
+// The zones a flight must stay out of as QGC exclusion fences: [lat, lon] corners,
+// the ring not closed (QGC closes it), fence polygon version 1.
+json exclusion_fences(const solver::Forest& lonlat) {
+    json polygons = json::array();
+    for (const auto& zone : lonlat.no_fly) {
+        json corners = json::array();
+        for (const solver::Coord& corner : zone.ring) corners.push_back({corner.y, corner.x});
+        polygons.push_back({{"inclusion", false}, {"polygon", std::move(corners)}, {"version", 1}});
+    }
+    return polygons;
 }
 
 // QGC writes NaN (no yaw change) as null; so do we.
@@ -136,14 +145,16 @@ MissionOptions parse_mission_query(const std::function<std::optional<std::string
 json qgc_plan(const solver::Forest& input, const solver::Plan& plan, int round, int sortie,
               const MissionOptions& options) {
     const solver::Forest forest = mission_forest(input, "A QGroundControl plan");
-    const solver::Sortie& flight = find_sortie(plan, round, sortie);
+    const Flight flight = lonlat_flight(input, find_sortie(plan, round, sortie));
+    const solver::Coord home = flight.front().at;  // the sortie's own base
     const double alt = options.alt_m;
     json items = json::array();
     int jump_id = 1;
     // TAKEOFF params: pitch, -, -, yaw, lat, lon, alt.
-    items.push_back(simple_item(jump_id++, kCmdNavTakeoff, {0, 0, 0, nullptr, forest.bases.front().at.y, forest.bases.front().at.x, alt}, alt));
-    for (int node : flight.stops) {
-        const solver::Coord at = stop_at(forest, node);
+    items.push_back(simple_item(jump_id++, kCmdNavTakeoff, {0, 0, 0, nullptr, home.y, home.x, alt}, alt));
+    // The stops and the zone corners between them, in flying order.
+    for (std::size_t k = 1; k + 1 < flight.size(); ++k) {
+        const solver::Coord at = flight[k].at;
         // NAV_WAYPOINT params: hold s, acceptance radius m, pass radius m, yaw, lat, lon, alt.
         items.push_back(simple_item(jump_id++, kCmdNavWaypoint, {0, 0, 0, nullptr, at.y, at.x, alt}, alt));
     }
@@ -160,23 +171,24 @@ json qgc_plan(const solver::Forest& input, const solver::Plan& plan, int round, 
           {"cruiseSpeed", cruise},
           {"hoverSpeed", options.hover_speed_ms},
           {"globalPlanAltitudeMode", kAltitudeModeRelative},
-          {"plannedHomePosition", {forest.bases.front().at.y, forest.bases.front().at.x, options.home_alt_m}},
+          {"plannedHomePosition", {home.y, home.x, options.home_alt_m}},
           {"items", std::move(items)}}},
-        {"geoFence", {{"circles", json::array()}, {"polygons", json::array()}, {"version", 2}}},
+        {"geoFence", {{"circles", json::array()}, {"polygons", exclusion_fences(forest)}, {"version", 2}}},
         {"rallyPoints", {{"points", json::array()}, {"version", 2}}},
     };
 }
 
 std::string qgc_waypoints(const solver::Forest& input, const solver::Plan& plan, int round, int sortie,
                           const MissionOptions& options) {
-    const solver::Forest forest = mission_forest(input, "A QGC WPL waypoint file");
-    const solver::Sortie& flight = find_sortie(plan, round, sortie);
+    if (!geo::has_place_on_earth(input)) throw MissionNeedsWgs84(input, "A QGC WPL waypoint file");
+    const Flight flight = lonlat_flight(input, find_sortie(plan, round, sortie));
+    const solver::Coord home = flight.front().at;
     std::string text = "QGC WPL 110\n";
     int index = 0;
-    text += wpl_line(index++, true, kFrameGlobal, kCmdNavWaypoint, forest.bases.front().at, 0);
-    text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavTakeoff, forest.bases.front().at, options.alt_m);
-    for (int node : flight.stops)
-        text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavWaypoint, stop_at(forest, node), options.alt_m);
+    text += wpl_line(index++, true, kFrameGlobal, kCmdNavWaypoint, home, 0);
+    text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavTakeoff, home, options.alt_m);
+    for (std::size_t k = 1; k + 1 < flight.size(); ++k)
+        text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdNavWaypoint, flight[k].at, options.alt_m);
     text += wpl_line(index++, false, kFrameGlobalRelativeAlt, kCmdReturnToLaunch, {0, 0}, 0);
     return text;
 }

@@ -61,10 +61,12 @@ MissionOptions parse_mission_query(const std::function<std::optional<std::string
 // The sortie `sortie` of round `round` (both from 1) as a QGroundControl plan: fileType
 // "Plan", version 1; mission version 2 with firmwareType, vehicleType, cruiseSpeed
 // (uav.speed_kmh in m/s when known), hoverSpeed, plannedHomePosition [lat, lon,
-// home_alt_m] at the base, and SimpleItems (frame 3 = relative altitude, doJumpId from
-// 1, 7 params, AltitudeMode 1): TAKEOFF (22) at the base, NAV_WAYPOINT (16) per stop in
-// visiting order, RETURN_TO_LAUNCH (20, frame 2 = mission, as QGC writes it); empty
-// geoFence and rallyPoints.
+// home_alt_m] at the sortie's own base, and SimpleItems (frame 3 = relative altitude,
+// doJumpId from 1, 7 params, AltitudeMode 1): TAKEOFF (22) at that base, NAV_WAYPOINT
+// (16) per vertex of its flown path in order (the stops and the zone corners of the
+// detours between them), RETURN_TO_LAUNCH (20, frame 2 = mission, as QGC writes it);
+// geoFence version 2 with every no-fly zone as an exclusion polygon ({"inclusion":
+// false, "polygon": [[lat, lon], ...], "version": 1}); empty rallyPoints.
 // Throws MissionNeedsWgs84 or SortieNotFound.
 nlohmann::json qgc_plan(const solver::Forest& forest,
                         const solver::Plan& plan,
@@ -74,8 +76,9 @@ nlohmann::json qgc_plan(const solver::Forest& forest,
 
 // The same flight as QGC WPL 110 text: a header line, then tab-separated items
 // (index, current, frame, command, param1..4, lat, lon, alt, autocontinue) with home
-// (the base, absolute frame 0, altitude 0) at index 0, then TAKEOFF, one NAV_WAYPOINT
-// per stop and RETURN_TO_LAUNCH. Throws MissionNeedsWgs84 or SortieNotFound.
+// (the sortie's base, absolute frame 0, altitude 0) at index 0, then TAKEOFF, one
+// NAV_WAYPOINT per stop and zone corner in flying order, and RETURN_TO_LAUNCH (the
+// format has no fences). Throws MissionNeedsWgs84 or SortieNotFound.
 std::string qgc_waypoints(const solver::Forest& forest,
                           const solver::Plan& plan,
                           int round,

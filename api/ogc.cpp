@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "api/flights.h"
 #include "api/problem.h"
 #include "geo/crs.h"
 
@@ -39,14 +40,20 @@ std::optional<solver::Forest> placed(const solver::Forest& forest) {
 
 json point_geometry(solver::Coord at) { return {{"type", "Point"}, {"coordinates", {at.x, at.y}}}; }
 
-json sortie_line(const solver::Forest& lonlat, const solver::Sortie& sortie) {
-    json line = json::array({{lonlat.bases.front().at.x, lonlat.bases.front().at.y}});
-    for (int node : sortie.stops) {
-        const auto& at = lonlat.points[static_cast<std::size_t>(node - 1)].at;
-        line.push_back({at.x, at.y});
-    }
-    line.push_back({lonlat.bases.front().at.x, lonlat.bases.front().at.y});
+json sortie_line(const Flight& flight) {
+    json line = json::array();
+    for (const FlightVertex& vertex : flight) line.push_back({vertex.at.x, vertex.at.y});
     return line;
+}
+
+// The sorties' flown polylines in lon/lat, [round][sortie]; empty without a place on Earth.
+std::vector<std::vector<Flight>> placed_flights(const solver::Forest& forest, const solver::Plan& plan) {
+    if (!geo::has_place_on_earth(forest)) return {};
+    try {
+        return lonlat_flights(forest, plan);
+    } catch (const geo::CrsError&) {
+        return {};
+    }
 }
 
 json feature(std::int64_t id, json geometry, json properties) {
@@ -206,6 +213,15 @@ json ogc_forest_feature(std::int64_t id, const solver::Forest& forest) {
                                                             : forest.geo.projected},
                        {"rounds", forest.rounds},
                        {"points", forest.points.size()}};
+    // The geometry stays one Point (the first base) so that the collection keeps one
+    // geometry type for GIS tools; a fleet's bases and zones are counted beside it.
+    if (solver::has_fleet_fields(forest)) {
+        std::string names;
+        for (const auto& base : forest.bases) names += (names.empty() ? "" : ", ") + base.name;
+        properties["bases"] = names;
+        properties["uavs"] = uav_count(forest);
+        properties["zones"] = forest.no_fly.size();
+    }
     return feature(id, lonlat ? point_geometry(lonlat->bases.front().at) : json(nullptr), std::move(properties));
 }
 
@@ -223,31 +239,32 @@ std::vector<json> ogc_point_features(std::int64_t forest_id, const std::vector<s
 
 json ogc_plan_feature(std::int64_t plan_id, std::int64_t forest_id, const solver::Forest& forest,
                       const solver::Plan& plan) {
-    const auto lonlat = placed(forest);
+    const auto flights = placed_flights(forest, plan);
     json lines = json::array();
     std::size_t sorties = 0;
-    for (const auto& round : plan.rounds)
-        for (const auto& sortie : round.sorties) {
+    for (std::size_t r = 0; r < plan.rounds.size(); ++r)
+        for (std::size_t s = 0; s < plan.rounds[r].sorties.size(); ++s) {
             ++sorties;
-            if (lonlat) lines.push_back(sortie_line(*lonlat, sortie));
+            if (!flights.empty()) lines.push_back(sortie_line(flights[r][s]));
         }
-    json geometry = lonlat ? json{{"type", "MultiLineString"}, {"coordinates", std::move(lines)}} : json(nullptr);
+    json geometry = !flights.empty() ? json{{"type", "MultiLineString"}, {"coordinates", std::move(lines)}} : json(nullptr);
     return feature(plan_id, std::move(geometry),
                    {{"forest_id", forest_id}, {"forest", forest.name}, {"total_km", plan.total_km},
                     {"rounds", plan.rounds.size()}, {"sorties", sorties}});
 }
 
 std::vector<json> ogc_sortie_features(std::int64_t plan_id, const solver::Forest& forest, const solver::Plan& plan) {
-    const auto lonlat = placed(forest);
+    const auto flights = placed_flights(forest, plan);
     std::vector<json> out;
     for (std::size_t r = 0; r < plan.rounds.size(); ++r)
         for (std::size_t s = 0; s < plan.rounds[r].sorties.size(); ++s) {
             const auto& sortie = plan.rounds[r].sorties[s];
             const std::int64_t id = plan_id * 1000000 + static_cast<std::int64_t>((r + 1) * 1000 + s + 1);
-            json geometry = lonlat ? json{{"type", "LineString"}, {"coordinates", sortie_line(*lonlat, sortie)}}
-                                   : json(nullptr);
+            json geometry = !flights.empty() ? json{{"type", "LineString"}, {"coordinates", sortie_line(flights[r][s])}}
+                                             : json(nullptr);
             out.push_back(feature(id, std::move(geometry),
-                                  {{"plan_id", plan_id}, {"round", r + 1}, {"sortie", s + 1}, {"km", sortie.km},
+                                  {{"plan_id", plan_id}, {"round", r + 1}, {"sortie", s + 1},
+                                   {"base", base_of(forest, sortie).name}, {"uav", sortie.uav}, {"km", sortie.km},
                                    {"stops", sortie.stops.size()}}));
         }
     return out;

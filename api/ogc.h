@@ -60,7 +60,9 @@ void ogc_reproject(nlohmann::json& features, const std::string& crs_uri);
 
 // Features of the collections (geometry null where the forest has no place on Earth).
 // Feature ids are stable integers: forest id, point id, plan id, and for a sortie
-// plan id * 1000000 + round * 1000 + sortie.
+// plan id * 1000000 + round * 1000 + sortie. A sortie's line follows its flown path
+// (zone detours included) and names its base and uav; a fleet forest's feature lists its
+// bases and counts its UAVs and zones.
 nlohmann::json ogc_forest_feature(std::int64_t id, const solver::Forest& forest);
 std::vector<nlohmann::json> ogc_point_features(std::int64_t forest_id, const std::vector<std::int64_t>& point_ids,
                                                const solver::Forest& forest);

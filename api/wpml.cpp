@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "api/flights.h"
 #include "api/svg.h"
 #include "solver/geometry.h"
 
@@ -85,11 +86,16 @@ WpmlFiles wpml_files(const solver::Forest& input, const solver::Plan& plan, int 
             element("duration", number(flight.km * 1000 / speed, "%.1f")) +
             element("autoFlightSpeed", number(speed, "%.1f")) + "\n";
 
-    for (std::size_t k = 0; k < flight.stops.size(); ++k) {
-        const solver::Point& point = forest.points[static_cast<std::size_t>(flight.stops[k] - 1)];
-        const std::string index = std::to_string(k);
-        const std::string where = "<Placemark><name>" + xml_escape(point.name) + "</name><Point><coordinates>" +
-                                  coordinates(point.at) + "</coordinates></Point>" + element("index", index);
+    // Every stop and, between them, the zone corners the flight turns around.
+    const Flight path = lonlat_flight(input, flight);
+    int corners = 0;
+    for (std::size_t k = 1; k + 1 < path.size(); ++k) {
+        const FlightVertex& vertex = path[k];
+        const std::string name = vertex.stop > 0 ? forest.points[static_cast<std::size_t>(vertex.stop - 1)].name
+                                                 : "corner " + std::to_string(++corners);
+        const std::string index = std::to_string(k - 1);
+        const std::string where = "<Placemark><name>" + xml_escape(name) + "</name><Point><coordinates>" +
+                                  coordinates(vertex.at) + "</coordinates></Point>" + element("index", index);
         kml += where + element("ellipsoidHeight", height) + element("height", height) + element("useGlobalHeight", "1") +
                element("useGlobalSpeed", "1") + element("useGlobalHeadingParam", "1") +
                element("useGlobalTurnParam", "1") + element("useStraightLine", "1") + "</Placemark>\n";

@@ -12,6 +12,7 @@ namespace lookout::api {
 inline constexpr const char* kKmzContentType = "application/vnd.google-earth.kmz";
 
 // The two XML documents, for tests and the KMZ. Waypoints: the stops in visiting order
+// with the zone corners of the detours between them (named "corner k"),
 // at options.alt_m relative to the take-off point (heightMode relativeToStartPoint),
 // speed uav.speed_kmh (m/s, at most 15) or options.cruise_speed_ms; missionConfig
 // flyToWaylineMode safely, finishAction goHome, takeOffSecurityHeight options.takeoff_m,
