@@ -296,5 +296,134 @@ TEST(GeoJson, Wgs84PlanIsLonLatWithoutCrsMember) {
     EXPECT_TRUE(doc["features"][0]["properties"].contains("minutes"));
 }
 
+TEST(GeoJson, FleetForestHasZonePolygonsAndNamedBasesAndReadsBack) {
+    const solver::Forest forest = testing::fleet_forest();
+    const json doc = forest_to_geojson(forest);
+    int bases = 0, zones = 0, points = 0;
+    for (const json& f : doc["features"]) {
+        const json& p = f["properties"];
+        if (p["role"] == "base") {
+            EXPECT_EQ(f["geometry"]["type"], "Point");
+            EXPECT_TRUE(p["name"].is_string() && p["uavs"].is_number_integer());
+            ++bases;
+        } else if (p["role"] == "zone") {
+            EXPECT_EQ(f["geometry"]["type"], "Polygon");
+            EXPECT_EQ(p["name"], "airfield");
+            const json& ring = f["geometry"]["coordinates"][0];
+            ASSERT_EQ(ring.size(), 5u);  // closed
+            EXPECT_EQ(ring.front(), ring.back());
+            EXPECT_EQ(ring[1], json::array({8.45, 48.48}));
+            ++zones;
+        } else {
+            ++points;
+        }
+        for (const auto& [key, value] : p.items()) EXPECT_LE(key.size(), 10u) << key;  // Shapefile
+    }
+    EXPECT_EQ(bases, 2);
+    EXPECT_EQ(zones, 1);
+    EXPECT_EQ(points, 5);
+    EXPECT_EQ(doc["features"][0]["properties"]["name"], "north");
+    EXPECT_EQ(doc["features"][0]["properties"]["uavs"], 2);
+    EXPECT_EQ(doc["features"][0]["properties"]["turn_min"], 10);
+    EXPECT_EQ(doc["features"][0]["properties"]["round_min"], 120);
+    EXPECT_EQ(parse_forest_geojson(doc.dump()), forest);  // wgs84: every coordinate as it was
+
+    // A planar fleet forest placed by an origin comes back within 1 mm.
+    solver::Forest planar = testing::fleet_forest();
+    planar.crs = solver::Crs::planar;
+    planar.geo.origin = solver::Coord{8.3, 48.5};
+    planar.bases = {{"north", {0, 10}, 2}, {"south", {0, -10}, 1}};
+    planar.no_fly = {{"airfield", {{4, -2}, {12, -2}, {12, 2}, {4, 2}}}};
+    for (std::size_t i = 0; i < planar.points.size(); ++i)
+        planar.points[i].at = {-4.0 + 5.0 * static_cast<double>(i), i % 2 ? 6.0 : -6.0};
+    const solver::Forest back = parse_forest_geojson(forest_to_geojson(planar).dump());
+    ASSERT_EQ(back.bases.size(), 2u);
+    ASSERT_EQ(back.no_fly.size(), 1u);
+    ASSERT_EQ(back.no_fly[0].ring.size(), 4u);
+    solver::Forest moved = back;
+    for (std::size_t b = 0; b < 2; ++b) {
+        EXPECT_LT(std::hypot(back.bases[b].at.x - planar.bases[b].at.x, back.bases[b].at.y - planar.bases[b].at.y), 1e-6);
+        moved.bases[b].at = planar.bases[b].at;
+    }
+    for (std::size_t c = 0; c < 4; ++c) {
+        const auto a = back.no_fly[0].ring[c], b = planar.no_fly[0].ring[c];
+        EXPECT_LT(std::hypot(a.x - b.x, a.y - b.y), 1e-6);
+        moved.no_fly[0].ring[c] = b;
+    }
+    for (std::size_t i = 0; i < planar.points.size(); ++i) moved.points[i].at = planar.points[i].at;
+    EXPECT_EQ(moved, planar);
+}
+
+TEST(GeoJson, SingleBaseWithUavsStaysTheForestsBase) {
+    solver::Forest forest = load_forest("bench/instances/wgs84-blackforest-s01.json");
+    forest.bases.front().uavs = 2;
+    const json doc = forest_to_geojson(forest);
+    EXPECT_EQ(doc["features"][0]["properties"]["name"], "base");
+    EXPECT_EQ(parse_forest_geojson(doc.dump()), forest);
+    // The paper's forest stays as it was: no name, no uavs on its base.
+    const json plain = forest_to_geojson(load_forest("bench/instances/wgs84-blackforest-s01.json"));
+    EXPECT_FALSE(plain["features"][0]["properties"].contains("name"));
+    EXPECT_FALSE(plain["features"][0]["properties"].contains("uavs"));
+}
+
+TEST(GeoJson, ZonesDrawnInAGisToolAreRead) {
+    const std::string square = R"([[[8.35,48.48],[8.45,48.48],[8.45,48.52],[8.35,48.52],[8.35,48.48]]])";
+    const std::string zone = R"({"type":"Feature","geometry":{"type":"Polygon","coordinates":)" + square +
+                             R"(},"properties":{"name":null,"level":null}})";
+    const solver::Forest forest =
+        parse_forest_geojson(collection(base_feature("[8.3, 48.6]") + "," + zone + "," +
+                                        point_feature("A", "high", "[8.5, 48.6]")));
+    ASSERT_EQ(forest.no_fly.size(), 1u);
+    EXPECT_EQ(forest.no_fly[0].name, "zone 1");
+    EXPECT_EQ(forest.no_fly[0].ring.size(), 4u);  // the closing vertex dropped
+    EXPECT_EQ(forest.points.size(), 1u);
+
+    const std::string holed = R"({"type":"Feature","geometry":{"type":"Polygon","coordinates":[
+        [[8.35,48.48],[8.45,48.48],[8.45,48.52],[8.35,48.48]],[[8.4,48.49],[8.41,48.49],[8.41,48.5],[8.4,48.49]]]},
+        "properties":{"role":"zone","name":"ring"}})";
+    Thrown t = errors_of(collection(base_feature() + "," + holed));
+    EXPECT_EQ(t.status, 400);
+    EXPECT_TRUE(t.has("/features/1/geometry/coordinates/1"));
+
+    t = errors_of(collection(base_feature() + R"(,{"type":"Feature","geometry":{"type":"Point","coordinates":[8,48]},
+        "properties":{"role":"zone","name":"dot"}})"));
+    EXPECT_TRUE(t.has("/features/1/geometry"));
+}
+
+TEST(GeoJson, FleetPlanFlightsFollowThePathAndNameBaseAndUav) {
+    const solver::Forest forest = testing::fleet_forest();
+    const solver::Plan plan = testing::fleet_plan(forest);
+    const json doc = plan_to_geojson(forest, plan);
+    int lines = 0, bases = 0, zones = 0;
+    for (const json& f : doc["features"]) {
+        const json& p = f["properties"];
+        if (f["geometry"]["type"] == "LineString") {
+            const auto& sortie = plan.rounds[p["round"].get<std::size_t>() - 1].sorties[p["sortie"].get<std::size_t>() - 1];
+            const json& line = f["geometry"]["coordinates"];
+            ASSERT_EQ(line.size(), sortie.path.size());
+            for (std::size_t k = 0; k < line.size(); ++k)
+                EXPECT_EQ(line[k], json::array({sortie.path[k].x, sortie.path[k].y}));
+            EXPECT_EQ(p["base"], forest.bases[static_cast<std::size_t>(sortie.base)].name);
+            EXPECT_EQ(p["uav"], sortie.uav);
+            EXPECT_DOUBLE_EQ(p["km"].get<double>(), sortie.km);
+            EXPECT_DOUBLE_EQ(p["minutes"].get<double>(), sortie.km / 54 * 60);
+            ++lines;
+        } else if (p["role"] == "base") {
+            EXPECT_TRUE(p.contains("name") && p.contains("uavs"));
+            ++bases;
+        } else if (p["role"] == "zone") {
+            EXPECT_EQ(f["geometry"]["type"], "Polygon");
+            ++zones;
+        }
+    }
+    EXPECT_EQ(lines, 6);
+    EXPECT_EQ(bases, 2);
+    EXPECT_EQ(zones, 1);
+    // The detour of round 1's second sortie passes the airfield's northern corners.
+    const json sorties = plan_to_geojson(forest, plan, GeoLayer::sorties);
+    EXPECT_EQ(sorties["features"][1]["geometry"]["coordinates"][2], json::array({8.35, 48.52}));
+    for (const json& f : sorties["features"]) EXPECT_EQ(f["geometry"]["type"], "LineString");
+}
+
 }  // namespace
 }  // namespace lookout::api

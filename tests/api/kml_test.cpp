@@ -95,5 +95,32 @@ TEST(Kml, NamesAreEscaped) {
     EXPECT_EQ(count_of(kml, "LineString"), 2);
 }
 
+TEST(Kml, FleetHasZonePolygonsEveryBaseAndFlightsAlongThePath) {
+    const solver::Forest forest = testing::fleet_forest();
+    const solver::Plan plan = testing::fleet_plan(forest);
+    const std::string text = route_kml(forest, plan);
+    const auto kml = parse_xml(text, {"coordinates", "styleUrl", "name"});
+    EXPECT_EQ(count_of(kml, "Polygon"), 1);
+    EXPECT_EQ(count_of(kml, "LineString"), 6);
+    EXPECT_EQ(count_of(kml, "Folder"), 2 + 1 + 1);  // rounds, zones, points
+    int bases = 0, uav_styles = 0;
+    for (const auto& name : kml["texts"]["name"]) bases += name == "Base north" || name == "Base south";
+    for (const auto& url : kml["texts"]["styleUrl"]) uav_styles += url.get<std::string>().rfind("#uav-", 0) == 0;
+    EXPECT_EQ(bases, 2);
+    EXPECT_EQ(uav_styles, 6);
+    // The zone ring is closed; the detour flight has base, L1, 2 corners, L2, base.
+    bool ring = false, detour = false;
+    for (const auto& coordinates : kml["texts"]["coordinates"]) {
+        const std::string c = coordinates;
+        ring = ring || c == "8.35000000,48.48000000,0.0 8.45000000,48.48000000,0.0 8.45000000,48.52000000,0.0 "
+                            "8.35000000,48.52000000,0.0 8.35000000,48.48000000,0.0";
+        detour = detour || c == "8.30000000,48.60000000,0.0 8.25000000,48.50000000,60.0 8.35000000,48.52000000,60.0 "
+                                "8.45000000,48.52000000,60.0 8.55000000,48.50000000,60.0 8.30000000,48.60000000,0.0";
+    }
+    EXPECT_TRUE(ring);
+    EXPECT_TRUE(detour);
+    EXPECT_NE(text.find("<Data name=\"uav\"><value>2</value></Data>"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace lookout::api

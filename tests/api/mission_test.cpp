@@ -193,5 +193,49 @@ TEST(Mission, QueryOptionsSetHomeAltitudeFirmwareAndVehicle) {
     }
 }
 
+TEST(Mission, FleetQgcPlanFliesFromItsOwnBaseThroughTheCornersAndFencesTheZones) {
+    const solver::Forest forest = testing::fleet_forest();
+    const solver::Plan plan = testing::fleet_plan(forest);
+    // Round 1, sortie 2: north's UAV 2, L1 -> two airfield corners -> L2.
+    const json doc = json::parse(qgc_plan(forest, plan, 1, 2).dump());
+    const json& mission = doc["mission"];
+    EXPECT_EQ(mission["plannedHomePosition"], json::array({48.60, 8.30, 0}));
+    const json& items = mission["items"];
+    ASSERT_EQ(items.size(), 6u);  // takeoff, L1, 2 corners, L2, RTL
+    EXPECT_EQ(items[0]["command"], 22);
+    EXPECT_EQ(items[0]["params"][4], 48.60);
+    const std::vector<solver::Coord> expected = {{8.25, 48.50}, testing::kFleetDetour[0], testing::kFleetDetour[1], {8.55, 48.50}};
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+        EXPECT_EQ(items[k + 1]["command"], 16);
+        EXPECT_EQ(items[k + 1]["params"][4], expected[k].y);
+        EXPECT_EQ(items[k + 1]["params"][5], expected[k].x);
+    }
+    EXPECT_EQ(items[5]["command"], 20);
+    const json& fence = doc["geoFence"];
+    EXPECT_EQ(fence["version"], 2);
+    ASSERT_EQ(fence["polygons"].size(), 1u);
+    EXPECT_EQ(fence["polygons"][0]["inclusion"], false);
+    EXPECT_EQ(fence["polygons"][0]["version"], 1);
+    EXPECT_EQ(fence["polygons"][0]["polygon"],
+              json::parse("[[48.48, 8.35], [48.48, 8.45], [48.52, 8.45], [48.52, 8.35]]"));
+
+    // Round 1, sortie 3 is south's: home and take-off there.
+    const json south = qgc_plan(forest, plan, 1, 3);
+    EXPECT_EQ(south["mission"]["plannedHomePosition"], json::array({48.40, 8.30, 0}));
+}
+
+TEST(Mission, FleetWaypointsHaveTheCornersAndTheSortiesBaseAsHome) {
+    const solver::Forest forest = testing::fleet_forest();
+    const solver::Plan plan = testing::fleet_plan(forest);
+    const std::vector<std::string> lines = split(qgc_waypoints(forest, plan, 1, 2), '\n');
+    ASSERT_EQ(lines.size(), 8u);  // header, home, takeoff, L1, 2 corners, L2, RTL
+    EXPECT_DOUBLE_EQ(std::stod(split(lines[1], '\t')[8]), 48.60);
+    EXPECT_DOUBLE_EQ(std::stod(split(lines[4], '\t')[8]), 48.52);
+    EXPECT_DOUBLE_EQ(std::stod(split(lines[4], '\t')[9]), 8.35);
+    EXPECT_DOUBLE_EQ(std::stod(split(lines[5], '\t')[9]), 8.45);
+    const std::vector<std::string> south = split(qgc_waypoints(forest, plan, 2, 2), '\n');
+    EXPECT_DOUBLE_EQ(std::stod(split(south[1], '\t')[8]), 48.40);
+}
+
 }  // namespace
 }  // namespace lookout::api

@@ -63,5 +63,14 @@ TEST(Wpml, PlanarForestAndMissingSortieAreRefused) {
     EXPECT_THROW(wpml_kmz(forest, simple_plan(forest), 9, 1), SortieNotFound);
 }
 
+TEST(Wpml, FleetWaylinesTurnAtTheZoneCorners) {
+    const solver::Forest forest = testing::fleet_forest();
+    const WpmlFiles files = wpml_files(forest, testing::fleet_plan(forest), 1, 2);
+    const auto waylines = parse_xml(files.waylines_wpml, {"name", "coordinates"});
+    EXPECT_EQ(count_of(waylines, "Placemark"), 4);
+    EXPECT_EQ(waylines["texts"]["name"], nlohmann::json::parse(R"(["L1", "corner 1", "corner 2", "L2"])"));
+    EXPECT_EQ(waylines["texts"]["coordinates"][1], "8.35000000,48.52000000");
+}
+
 }  // namespace
 }  // namespace lookout::api
