@@ -1,6 +1,9 @@
 // Lookout dashboard: plain JavaScript against the REST API v1 of the same server.
-// Every API error is shown to the user in words (problem+json title, detail, fields).
-'use strict';
+// Every view has an address (#/forests/{id}, #/plans/{id}) that opens it again; the bare
+// address opens the most recently changed forest and its latest plan.
+import { $, el, ApiError, api, apiJson, allItems, showProblem, clearProblem } from './api.js';
+import { createFleetEditor } from './fleet.js';
+import { isFleetPlan, stopsOf, showFlights, renderFleetResult } from './flights.js';
 
 const ROUND_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
 const POLL_MS = 600;
@@ -10,99 +13,19 @@ const state = {
   forests: [],
   forest: null,        // the selected forest document (points with ids)
   planId: null,        // the plan shown or being polled
+  plan: null,          // the plan document shown (with its result), if any
   pollTimer: null,
   lastConvergenceAt: 0,
   busy: false,
 };
 
-const $ = (id) => document.getElementById(id);
-
-function el(tag, attributes = {}, ...children) {
-  const node = document.createElement(tag);
-  for (const [name, value] of Object.entries(attributes)) {
-    if (value === undefined || value === null || value === false) continue;
-    if (name === 'text') node.textContent = value;
-    else if (name.startsWith('on')) node.addEventListener(name.slice(2), value);
-    else node.setAttribute(name, value === true ? '' : value);
-  }
-  for (const child of children) node.append(child);
-  return node;
-}
-
-// ---- API access -----------------------------------------------------------------
-
-class ApiError extends Error {
-  constructor(title, detail = '', errors = [], status = 0) {
-    super(detail ? `${title}: ${detail}` : title);
-    this.title = title;
-    this.detail = detail;
-    this.errors = errors;
-    this.status = status;
-  }
-}
-
-function authHeaders() {
-  const key = sessionStorage.getItem('lookout-api-key');
-  return key ? { Authorization: `Bearer ${key}` } : {};
-}
-
-async function problemOf(response) {
-  const type = response.headers.get('Content-Type') || '';
-  let title = `${response.status} ${response.statusText || 'error'}`;
-  let detail = '';
-  let errors = [];
-  try {
-    if (type.includes('json')) {
-      const problem = await response.json();
-      title = problem.title || title;
-      detail = problem.detail || '';
-      errors = Array.isArray(problem.errors) ? problem.errors : [];
-    } else {
-      detail = (await response.text()).slice(0, 400);
-    }
-  } catch (ignored) {
-    // The body was not what the header said; the status line is all we have.
-  }
-  return new ApiError(title, detail, errors, response.status);
-}
-
-async function api(path, { method = 'GET', body, type = 'application/json' } = {}) {
-  const headers = { ...authHeaders() };
-  if (body !== undefined) headers['Content-Type'] = type;
-  let response;
-  try {
-    response = await fetch(path, { method, headers, body });
-  } catch (error) {
-    throw new ApiError('Cannot reach the Lookout server', `${error.message}. Is it still running?`);
-  }
-  if (!response.ok) throw await problemOf(response);
-  return response;
-}
-
-const apiJson = async (path, options) => (await api(path, options)).json();
-
-// ---- messages -----------------------------------------------------------------------
-
-function showProblem(error, doing) {
-  const box = $('problem');
-  const title = error instanceof ApiError ? error.title : 'Something went wrong';
-  $('problem-title').textContent = doing ? `${doing}: ${title}` : title;
-  const detail = error instanceof ApiError ? error.detail : String(error && error.message || error);
-  $('problem-detail').textContent = detail;
-  $('problem-detail').hidden = !detail;
-  const list = $('problem-errors');
-  list.replaceChildren();
-  for (const field of (error.errors || [])) {
-    const where = field.pointer ? el('code', { text: field.pointer }) : 'the document';
-    list.append(el('li', {}, where, ` ${field.detail}`));
-  }
-  box.hidden = false;
-  box.scrollIntoView({ block: 'nearest' });
-}
-
-function clearProblem() { $('problem').hidden = true; }
-
 function hint(text) { $('map-hint').textContent = text || ''; }
+
+const fleet = createFleetEditor({
+  forest: () => state.forest,
+  reload: () => selectForest(state.forest.id, { keepPlan: true }),
+  hint,
+});
 
 async function attempt(doing, action) {
   if (state.busy) return undefined;
@@ -116,6 +39,66 @@ async function attempt(doing, action) {
   } finally {
     state.busy = false;
   }
+}
+
+// ---- addresses -----------------------------------------------------------------------
+
+function addressOf(hash) {
+  const match = /^#\/(forests|plans)\/(\d+)$/.exec(hash);
+  return match ? { kind: match[1], id: Number(match[2]) } : null;
+}
+
+// Puts the shown view's address in the location bar: a new history entry, or in place
+// of the current one where the page only resolved its own address (the bare root).
+function setAddress(hash, { replace = false } = {}) {
+  if (window.location.hash === hash) return;
+  if (replace) history.replaceState(null, '', hash);
+  else history.pushState(null, '', hash);
+}
+
+async function openAddress() {
+  const target = addressOf(window.location.hash);
+  try {
+    clearProblem();
+    if (!target) await openLatest();
+    else if (target.kind === 'forests') {
+      if (!state.forest || state.forest.id !== target.id || state.planId !== null) await selectForest(target.id);
+    } else if (state.planId !== target.id) {
+      await openPlan(target.id);
+    }
+  } catch (error) {
+    const what = target ? `${target.kind === 'forests' ? 'forest' : 'plan'} ${target.id}` : 'the latest forest';
+    showProblem(error, `Could not open ${what}`);
+  }
+}
+
+// The forest changed last (ties: the newer one) and its newest plan.
+async function openLatest() {
+  await refreshForests();
+  if (state.forests.length === 0) {
+    state.forest = null;
+    resetViews();
+    return;
+  }
+  const latest = state.forests.reduce((a, b) =>
+    (b.updated_at > a.updated_at || (b.updated_at === a.updated_at && b.id > a.id) ? b : a));
+  const plans = await allItems(`/v1/forests/${latest.id}/plans?limit=200`);
+  if (plans.length === 0) {
+    await selectForest(latest.id);
+    setAddress(`#/forests/${latest.id}`, { replace: true });
+    return;
+  }
+  const newest = plans.reduce((a, b) => (b.id > a.id ? b : a));
+  await openPlan(newest.id);
+  setAddress(`#/plans/${newest.id}`, { replace: true });
+}
+
+async function openPlan(id) {
+  const plan = await apiJson(`/v1/plans/${id}`);
+  if (!state.forest || state.forest.id !== plan.forest_id) await selectForest(plan.forest_id);
+  if (plan.status === 'queued' || plan.status === 'running') startPolling(plan.id);
+  else await showPlan(plan);
+  await refreshPlanList();
 }
 
 // ---- SVG views ------------------------------------------------------------------------
@@ -151,6 +134,7 @@ function showTab(which) {
   $('forest-view').hidden = route;
   $('route-view').hidden = !route;
   $('edit-tools').hidden = route || !state.forest;
+  if (route) $('zone-form').hidden = $('base-form').hidden = true;
   if (route) hint('Hover over a sortie for its km and stops; arrows give the direction of flight.');
 }
 
@@ -167,15 +151,13 @@ async function refreshHealth() {
 }
 
 async function refreshForests() {
-  const page = await apiJson('/v1/forests?limit=200');
-  state.forests = page.items;
+  state.forests = await allItems('/v1/forests?limit=200');
   const list = $('forest-list');
   list.replaceChildren();
   for (const forest of state.forests) {
     const selected = state.forest && state.forest.id === forest.id;
     list.append(el('li', { class: selected ? 'selected' : null, 'data-id': forest.id },
-      el('button', { type: 'button', class: 'pick', 'aria-current': selected ? 'true' : null,
-                     onclick: () => attempt('Could not open the forest', () => selectForest(forest.id)) },
+      el('a', { class: 'pick', href: `#/forests/${forest.id}`, 'aria-current': selected ? 'page' : null },
         el('strong', { text: forest.name }),
         el('span', { text: `${forest.point_count} points · ${forest.crs} · ${forest.rounds} rounds` })),
       el('button', { type: 'button', class: 'remove danger', title: `Delete ${forest.name}`,
@@ -193,6 +175,7 @@ async function deleteForest(forest) {
       state.forest = null;
       stopPolling();
       resetViews();
+      setAddress('#/');
     }
     await refreshForests();
   });
@@ -203,8 +186,10 @@ function resetViews() {
   $('forest-view').replaceChildren();
   $('route-view').replaceChildren();
   $('convergence-view').replaceChildren();
-  for (const id of ['plan-card', 'result-card', 'history-card', 'chart-card', 'edit-tools']) $(id).hidden = true;
+  for (const id of ['plan-card', 'result-card', 'history-card', 'chart-card', 'edit-tools', 'fleet-card']) $(id).hidden = true;
   $('tab-route').disabled = true;
+  state.planId = null;
+  state.plan = null;
   showTab('forest');
 }
 
@@ -214,19 +199,21 @@ async function selectForest(id, { keepPlan = false } = {}) {
   $('map-title').textContent = `${forest.name} — ${forest.points.length} points, ${forest.rounds} rounds`;
   const svg = await loadSvg($('forest-view'), `/v1/forests/${id}/map.svg`);
   svg.addEventListener('click', onMapClick);
+  fleet.decorate(svg);
   $('plan-card').hidden = false;
-  updateTool();
   if (!keepPlan) {
     stopPolling();
     state.planId = null;
+    state.plan = null;
+    $('progress').hidden = true;
     $('result-card').hidden = true;
     $('chart-card').hidden = true;
     $('route-view').replaceChildren();
     $('tab-route').disabled = true;
     showTab('forest');
   }
-  await refreshForests();
-  await refreshPlanList();
+  updateTool();
+  await Promise.all([refreshForests(), refreshPlanList(), fleet.render()]);
 }
 
 function documentType(text) {
@@ -251,12 +238,13 @@ async function createForest() {
     $('forest-text').value = '';
     $('forest-file').value = '';
     $('create-details').open = false;
-    hint(`Created forest ${created.name} (id ${created.id}).`);
     await selectForest(created.id);
+    setAddress(`#/forests/${created.id}`);
+    hint(`Created forest ${created.name} (id ${created.id}).`);
   });
 }
 
-// ---- editing points by clicking on the map ---------------------------------------------
+// ---- editing by clicking on the map ------------------------------------------------------
 
 function currentTool() {
   const checked = document.querySelector('input[name=tool]:checked');
@@ -266,16 +254,19 @@ function currentTool() {
 function updateTool() {
   const tool = currentTool();
   const view = $('forest-view');
-  view.classList.toggle('editing', tool === 'high' || tool === 'low');
+  view.classList.toggle('editing', ['high', 'low', 'zone', 'base'].includes(tool));
   view.classList.toggle('removing', tool === 'remove');
   $('edit-tools').hidden = !state.forest || !$('route-view').hidden;
+  $('zone-form').hidden = $('edit-tools').hidden || tool !== 'zone';
+  $('base-form').hidden = $('edit-tools').hidden || tool !== 'base';
+  if (tool !== 'zone') fleet.cancelZone();
   const hints = {
     none: 'Hover over a mark to see its name.',
     high: 'Click where the new high-level point goes (visited in every round).',
     low: 'Click where the new low-level point goes (visited once a day).',
     remove: 'Click a point to remove it.',
   };
-  hint(state.forest ? hints[tool] : '');
+  hint(state.forest ? (hints[tool] || fleet.toolHint(tool)) : '');
 }
 
 function freeName(prefix) {
@@ -287,6 +278,10 @@ async function onMapClick(event) {
   const tool = currentTool();
   if (!state.forest || tool === 'none') return;
   const forest = state.forest;
+  if (tool === 'zone' || tool === 'base') {
+    await fleet.click(tool, coordinateOf(event.currentTarget, event), event);
+    return;
+  }
   if (tool === 'remove') {
     const mark = event.target.closest('g.point');
     if (!mark) return;
@@ -339,8 +334,8 @@ async function submitPlan(event) {
     const response = await api(`/v1/forests/${state.forest.id}/plans`, { method: 'POST', body: JSON.stringify(body) });
     const plan = await response.json();
     const location = response.headers.get('Location') || `/v1/plans/${plan.id}`;
-    $('result-card').hidden = true;
     startPolling(plan.id, location);
+    setAddress(`#/plans/${plan.id}`);
     await refreshPlanList();
   });
 }
@@ -348,7 +343,12 @@ async function submitPlan(event) {
 function startPolling(id, location = `/v1/plans/${id}`) {
   stopPolling();
   state.planId = id;
+  state.plan = null;
   state.lastConvergenceAt = 0;
+  $('result-card').hidden = true;
+  $('route-view').replaceChildren();
+  $('tab-route').disabled = true;
+  showTab('forest');
   $('progress').hidden = false;
   $('plan-button').disabled = true;
   $('cancel-plan').disabled = false;
@@ -411,21 +411,29 @@ async function cancelPlan() {
 }
 
 async function showPlan(plan) {
+  stopPolling();
   state.planId = plan.id;
+  state.plan = plan;
   showProgress(plan);
   $('progress').hidden = false;
+  $('plan-button').disabled = false;
   $('cancel-plan').disabled = true;
   if (plan.status === 'failed') {
     showProblem(new ApiError('Planning failed', plan.error || 'the server gave no reason'), `Plan ${plan.id}`);
   }
   if (!plan.result) {
     $('result-card').hidden = true;
+    $('route-view').replaceChildren();
+    $('tab-route').disabled = true;
+    showTab('forest');
     if (plan.status === 'cancelled') hint(`Plan ${plan.id} was cancelled before it found a route.`);
     return;
   }
   renderResult(plan);
   $('tab-route').disabled = false;
-  await loadSvg($('route-view'), `/v1/plans/${plan.id}/route.svg`);
+  const route = await loadSvg($('route-view'), `/v1/plans/${plan.id}/route.svg`);
+  fleet.decorate(route);
+  if (isFleetPlan(plan)) showFlights(route, plan, state.forest);
   showTab('route');
   $('chart-card').hidden = false;
   await loadSvg($('convergence-view'), `/v1/plans/${plan.id}/convergence.svg`);
@@ -451,6 +459,9 @@ function renderResult(plan) {
   }
   notes.push(`plan ${plan.id}, ${plan.algorithm}, seed ${plan.seed}`);
   $('result-note').textContent = `(${notes.join('; ')})`;
+  const link = new URL(`#/plans/${plan.id}`, window.location.href).href;
+  $('plan-link').href = link;
+  $('plan-link').textContent = link;
 
   const body = $('rounds-body');
   body.replaceChildren();
@@ -460,38 +471,10 @@ function renderResult(plan) {
     body.append(el('tr', {},
       el('td', {}, swatch, String(r + 1)),
       el('td', { text: round.distance_km.toFixed(2) }),
-      el('td', { text: `${round.sorties.length} × (${round.sorties.map((s) => s.length).join(' + ')} stops)` })));
+      el('td', { text: `${round.sorties.length} × (${round.sorties.map((s) => stopsOf(s).length).join(' + ')} stops)` })));
   });
-
-  const wgs84 = state.forest && state.forest.crs === 'wgs84';
-  const missions = $('missions');
-  missions.replaceChildren();
-  if (wgs84) {
-    const altitude = el('input', { id: 'alt-m', type: 'number', min: '1', max: '1000', step: 'any', value: '60' });
-    missions.append(el('h3', { text: 'Mission files (QGroundControl)' }),
-      el('label', { for: 'alt-m', text: 'Altitude above home (m)' }), altitude);
-    const list = el('ul');
-    const links = [];
-    result.rounds.forEach((round, r) => {
-      round.sorties.forEach((stops, s) => {
-        const base = `/v1/plans/${plan.id}/sorties/${r + 1}/${s + 1}`;
-        const planLink = el('a', { href: `${base}/mission.plan`, download: `${fileStem()}-r${r + 1}-s${s + 1}.plan`,
-                                   text: '.plan' });
-        const wplLink = el('a', { href: `${base}/mission.waypoints`,
-                                  download: `${fileStem()}-r${r + 1}-s${s + 1}.waypoints`, text: '.waypoints' });
-        links.push([planLink, `${base}/mission.plan`], [wplLink, `${base}/mission.waypoints`]);
-        list.append(el('li', {}, `Round ${r + 1}, sortie ${s + 1} (${stops.length} stops): `, planLink, ' ', wplLink));
-      });
-    });
-    altitude.addEventListener('input', () => {
-      const alt = encodeURIComponent(altitude.value);
-      for (const [link, path] of links) link.href = `${path}?alt_m=${alt}`;
-    });
-    missions.append(list);
-  } else {
-    missions.append(el('p', { class: 'muted',
-      text: 'Mission files and KML need a wgs84 forest (lon/lat); this one is planar (km).' }));
-  }
+  renderFleetResult($('fleet-result'), plan, state.forest);
+  renderMissions(plan);
 
   const stem = `${fileStem()}-plan${plan.id}`;
   const downloads = [
@@ -500,31 +483,58 @@ function renderResult(plan) {
     ['Convergence chart (SVG)', `/v1/plans/${plan.id}/convergence.svg`, `${stem}-convergence.svg`],
     ['Plan document (JSON)', `/v1/plans/${plan.id}`, `${stem}.json`],
   ];
-  if (wgs84) downloads.push(['Google Earth (KML)', `/v1/plans/${plan.id}/route.kml`, `${stem}.kml`]);
+  if (state.forest && state.forest.crs === 'wgs84') downloads.push(['Google Earth (KML)', `/v1/plans/${plan.id}/route.kml`, `${stem}.kml`]);
   $('downloads').replaceChildren(...downloads.map(([text, href, download]) =>
     el('li', {}, el('a', { href, download, text }))));
   $('result-card').dataset.planId = String(plan.id);
   $('result-card').hidden = false;
 }
 
+function renderMissions(plan) {
+  const missions = $('missions');
+  missions.replaceChildren();
+  if (!state.forest || state.forest.crs !== 'wgs84') {
+    missions.append(el('p', { class: 'muted',
+      text: 'Mission files and KML need a wgs84 forest (lon/lat); this one is planar (km).' }));
+    return;
+  }
+  const altitude = el('input', { id: 'alt-m', type: 'number', min: '1', max: '1000', step: 'any', value: '60' });
+  missions.append(el('h3', { text: 'Mission files (QGroundControl)' }),
+    el('label', { for: 'alt-m', text: 'Altitude above home (m)' }), altitude);
+  const list = el('ul');
+  const links = [];
+  plan.result.rounds.forEach((round, r) => {
+    round.sorties.forEach((sortie, s) => {
+      const base = `/v1/plans/${plan.id}/sorties/${r + 1}/${s + 1}`;
+      const name = `${fileStem()}-r${r + 1}-s${s + 1}`;
+      const planLink = el('a', { href: `${base}/mission.plan`, download: `${name}.plan`, text: '.plan' });
+      const wplLink = el('a', { href: `${base}/mission.waypoints`, download: `${name}.waypoints`, text: '.waypoints' });
+      links.push([planLink, `${base}/mission.plan`], [wplLink, `${base}/mission.waypoints`]);
+      const who = Array.isArray(sortie) ? '' : ` by ${sortie.base} UAV ${sortie.uav}`;
+      list.append(el('li', {}, `Round ${r + 1}, sortie ${s + 1}${who} (${stopsOf(sortie).length} stops): `,
+        planLink, ' ', wplLink));
+    });
+  });
+  altitude.addEventListener('input', () => {
+    const alt = encodeURIComponent(altitude.value);
+    for (const [link, path] of links) link.href = `${path}?alt_m=${alt}`;
+  });
+  missions.append(list);
+}
+
 async function refreshPlanList() {
   if (!state.forest) return;
-  const page = await apiJson(`/v1/forests/${state.forest.id}/plans?limit=20`);
+  const plans = (await allItems(`/v1/forests/${state.forest.id}/plans?limit=200`)).reverse();
   const list = $('plan-list');
   list.replaceChildren();
-  for (const plan of page.items) {
+  for (const plan of plans) {
     const best = plan.progress && plan.progress.best_km !== null && plan.progress.best_km !== undefined
       ? ` · ${plan.progress.best_km.toFixed(2)} km` : '';
-    list.append(el('li', {}, el('button', {
-      type: 'button', 'aria-current': plan.id === state.planId ? 'true' : null,
-      onclick: () => attempt('Could not open the plan', async () => {
-        const full = await apiJson(`/v1/plans/${plan.id}`);
-        if (full.status === 'queued' || full.status === 'running') startPolling(full.id);
-        else await showPlan(full);
-      }),
+    list.append(el('li', {}, el('a', {
+      href: `#/plans/${plan.id}`, 'aria-current': plan.id === state.planId ? 'page' : null,
     }, `#${plan.id} ${plan.algorithm} seed ${plan.seed} — ${plan.status}${best}`)));
   }
-  $('history-card').hidden = page.items.length === 0;
+  $('history-card').hidden = plans.length === 0;
 }
 
 // ---- start -----------------------------------------------------------------------------------
@@ -541,6 +551,7 @@ function wire() {
   $('tab-forest').addEventListener('click', () => { showTab('forest'); updateTool(); });
   $('tab-route').addEventListener('click', () => showTab('route'));
   for (const radio of document.querySelectorAll('input[name=tool]')) radio.addEventListener('change', updateTool);
+  window.addEventListener('hashchange', openAddress);
   const key = $('api-key');
   key.value = sessionStorage.getItem('lookout-api-key') || '';
   key.addEventListener('change', () => {
@@ -569,12 +580,6 @@ function wire() {
   });
 }
 
-window.addEventListener('DOMContentLoaded', async () => {
-  wire();
-  refreshHealth();
-  try {
-    await refreshForests();
-  } catch (error) {
-    showProblem(error, 'Could not list the forests');
-  }
-});
+wire();
+refreshHealth();
+openAddress();

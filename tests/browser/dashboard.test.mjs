@@ -2,13 +2,15 @@
 // Starts `lookout serve` on a free port with a fresh database (or uses LOOKOUT_URL),
 // creates a forest from bench/instances/case3-s01.json through the page, plans it, waits
 // for success, checks the drawn route and the total against the API, edits points by
-// clicking on the map, and saves screenshots for people to look at.
+// clicking on the map, opens views by their addresses (#/plans/{id}, #/forests/{id}, the
+// bare root), draws a no-fly zone and adds a base by clicking, and saves screenshots for
+// people to look at.
 //
 //   LOOKOUT_BINARY=build/lookout LOOKOUT_SCREENSHOT_DIR=build node --test tests/browser/dashboard.test.mjs
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
-import { mkdtempSync, rmSync, mkdirSync, existsSync } from 'node:fs';
+import { mkdtempSync, rmSync, mkdirSync, existsSync, readFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
@@ -62,6 +64,38 @@ async function apiJson(pathname) {
   assert.equal(response.status, 200, `GET ${pathname}`);
   return response.json();
 }
+
+async function apiPost(pathname, body) {
+  const response = await fetch(`${baseUrl}${pathname}`, {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+  assert.ok(response.status === 201 || response.status === 202, `POST ${pathname}: ${response.status} ${await response.clone().text()}`);
+  return response.json();
+}
+
+async function planAndWait(forestId, request) {
+  const queued = await apiPost(`/v1/forests/${forestId}/plans`, request);
+  for (const deadline = Date.now() + PLAN_TIMEOUT_MS; Date.now() < deadline;) {
+    const plan = await apiJson(`/v1/plans/${queued.id}`);
+    if (plan.status !== 'queued' && plan.status !== 'running') return plan;
+    await new Promise((resolve) => setTimeout(resolve, 100));
+  }
+  throw new Error(`plan ${queued.id} did not finish`);
+}
+
+// Where forest coordinates [x, y] are on the screen, by the projection the map carries.
+function screenOf(page, selector, [x, y]) {
+  return page.evaluate(({ selector, x, y }) => {
+    const svg = document.querySelector(selector);
+    const get = (name) => Number(svg.getAttribute(name));
+    const point = svg.createSVGPoint();
+    point.x = (x - get('data-x0')) * get('data-sx');
+    point.y = (get('data-y0') - y) * get('data-sy');
+    const screen = point.matrixTransform(svg.getScreenCTM());
+    return { x: screen.x, y: screen.y };
+  }, { selector, x, y });
+}
+
+const hashOf = (page) => new URL(page.url()).hash;
 
 before(async () => {
   scratch = mkdtempSync(path.join(tmpdir(), 'lookout-browser-'));
@@ -132,6 +166,7 @@ test('dashboard: create a forest, plan it, see the route and the same total as t
   await page.click('#create-forest');
   await page.waitForSelector('#map-title:has-text("case3-s01")');
   await page.waitForSelector('#forest-view svg g.point');
+  assert.match(hashOf(page), /^#\/forests\/\d+$/, 'a created forest has its address');
   assert.equal(await page.locator('#forest-view svg g.point').count(), 60);
 
   await page.selectOption('#algorithm', 'memetic');
@@ -143,6 +178,7 @@ test('dashboard: create a forest, plan it, see the route and the same total as t
   await page.waitForSelector('#route-view svg path.sortie');
 
   const planId = await page.getAttribute('#result-card', 'data-plan-id');
+  assert.equal(hashOf(page), `#/plans/${planId}`, 'a plan has its address');
   const plan = await apiJson(`/v1/plans/${planId}`);
   assert.equal(plan.status, 'succeeded');
   assert.equal(plan.seed, 7);
@@ -185,14 +221,66 @@ test('dashboard: a narrow phone screen shows the same plan without sideways scro
   await page.setViewportSize({ width: 390, height: 844 });
   await page.goto(`${baseUrl}/`);
   await page.click('#forest-list li .pick');
-  await page.waitForSelector('#history-card:not([hidden]) #plan-list button');
-  await page.click('#plan-list button');
-  await page.waitForSelector('#route-view svg path.sortie');
+  await page.waitForSelector('#history-card:not([hidden]) #plan-list a');
+  await page.click('#plan-list a');
+  await page.waitForSelector('#route-view:not([hidden]) svg path.sortie');
   const widths = await page.evaluate(() => ({ page: document.documentElement.scrollWidth, view: window.innerWidth }));
   assert.ok(widths.page <= widths.view, `the page is ${widths.page} px wide on a ${widths.view} px screen`);
   const map = await page.locator('#route-view svg').boundingBox();
   assert.ok(map.width > 300 && map.width <= 390, `the route fills the screen width (${map.width} px)`);
   await page.screenshot({ path: path.join(screenshots, 'dashboard-phone.png'), fullPage: true });
   assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('dashboard: every plan and forest view has an address that opens it again', async () => {
+  const older = (await apiJson('/v1/plans?status=succeeded&limit=1')).items[0];
+  assert.ok(older, 'the first test left a plan behind');
+  // A newer forest with a newer plan: the bare address must open these.
+  const forest = await apiPost('/v1/forests', JSON.parse(readFileSync(path.join(repo, 'bench', 'instances', 'case1-s01.json'), 'utf8')));
+  const newest = await planAndWait(forest.id, { algorithm: 'memetic', seed: 3, time_limit_s: 0.5 });
+  assert.equal(newest.status, 'succeeded');
+
+  const page = await context.newPage();
+  const problems = watch(page);
+  await page.goto(`${baseUrl}/`);
+  await page.waitForSelector(`#result-card[data-plan-id="${newest.id}"]:not([hidden])`);
+  assert.equal(hashOf(page), `#/plans/${newest.id}`, 'the root lands on the latest plan and says so');
+  assert.match(await page.textContent('#map-title'), /case1-s01/);
+  assert.equal((await page.textContent('#total-km')).trim(), `${newest.result.total_km.toFixed(2)} km`);
+
+  // A link pasted in a new tab: the older plan, of the other forest.
+  const tab = await context.newPage();
+  const tabProblems = watch(tab);
+  await tab.goto(`${baseUrl}/#/plans/${older.id}`);
+  await tab.waitForSelector(`#result-card[data-plan-id="${older.id}"]:not([hidden])`);
+  await tab.waitForSelector('#route-view:not([hidden]) svg path.sortie');
+  assert.match(await tab.textContent('#map-title'), /case3-s01/);
+  assert.equal(await tab.getAttribute('#plan-link', 'href'), `${baseUrl}/#/plans/${older.id}`);
+  await tab.reload();
+  await tab.waitForSelector(`#result-card[data-plan-id="${older.id}"]:not([hidden])`);
+  assert.deepEqual(tabProblems, []);
+  await tab.close();
+
+  // Following links in the page, then back and forward through them.
+  await page.click(`#forest-list li[data-id="${older.forest_id}"] .pick`);
+  await page.waitForSelector('#map-title:has-text("case3-s01")');
+  await page.waitForSelector('#result-card', { state: 'hidden' });
+  assert.equal(hashOf(page), `#/forests/${older.forest_id}`);
+  await page.click(`#plan-list a[href="#/plans/${older.id}"]`);
+  await page.waitForSelector(`#result-card[data-plan-id="${older.id}"]:not([hidden])`);
+  await page.goBack();
+  await page.waitForSelector('#result-card', { state: 'hidden' });
+  assert.equal(hashOf(page), `#/forests/${older.forest_id}`);
+  await page.goBack();
+  await page.waitForSelector(`#result-card[data-plan-id="${newest.id}"]:not([hidden])`);
+  await page.goForward();
+  await page.waitForSelector('#map-title:has-text("case3-s01")');
+
+  // An address of nothing says so.
+  await page.goto(`${baseUrl}/#/plans/999999`);
+  await page.waitForSelector('#problem:not([hidden])');
+  assert.match(await page.textContent('#problem'), /Could not open plan 999999/);
+  problems.length = 0;  // Chromium logs the refused request itself; that one was meant.
   await page.close();
 });

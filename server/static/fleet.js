@@ -1,0 +1,296 @@
+// Lookout dashboard: the fleet of a forest. Bases (with their UAVs) and no-fly zones drawn
+// over the server's map, added by clicking on it (or by typing coordinates), listed with
+// their UAV counts, and the round window (round_minutes, uav.turnaround_min). Errors of
+// the server appear beside the form or row they concern.
+import { $, el, svgEl, api, apiJson, sendJson, showFieldError, clearFieldError } from './api.js';
+
+// The bases of a forest document: `bases`, or its single `base` (named "base").
+export function basesOf(forest) {
+  if (Array.isArray(forest.bases)) return forest.bases;
+  return forest.base ? [{ name: 'base', uavs: 1, ...forest.base }] : [];
+}
+
+export const zonesOf = (forest) => (Array.isArray(forest.no_fly) ? forest.no_fly : []);
+
+// [x, y] of a base or point in the forest's coordinates ([lon, lat] for wgs84).
+export const coordOf = (item) => ('lon' in item ? [item.lon, item.lat] : [item.x, item.y]);
+
+// Screen position in an SVG drawn by the server: u = (x - x0) * sx, v = (y0 - y) * sy.
+export function projector(svg) {
+  const get = (name) => Number(svg.getAttribute(name));
+  const x0 = get('data-x0'), y0 = get('data-y0'), sx = get('data-sx'), sy = get('data-sy');
+  if (![x0, y0, sx, sy].every(Number.isFinite) || !svg.hasAttribute('data-sx')) return null;
+  return ([x, y]) => [(x - x0) * sx, (y0 - y) * sy];
+}
+
+export const pointsAttribute = (project, ring) =>
+  ring.map((c) => project(c).map((n) => n.toFixed(1)).join(',')).join(' ');
+
+// Corners typed as "x y; x y; ..." (commas or spaces between the numbers).
+function parseCorners(text) {
+  return text.split(/[;\n]/).map((pair) => pair.trim()).filter(Boolean)
+    .map((pair) => pair.split(/[\s,]+/).map(Number));
+}
+
+const cornersText = (ring) => ring.map(([x, y]) => `${x} ${y}`).join('; ');
+
+const rounded = (value, crs) => Number(value.toFixed(crs === 'wgs84' ? 6 : 3));
+
+function freeName(prefix, taken) {
+  const used = new Set(taken);
+  for (let n = 1; ; n += 1) if (!used.has(`${prefix}${n}`)) return `${prefix}${n}`;
+}
+
+const listOf = (body) => (Array.isArray(body) ? body : body.items || []);
+
+export function createFleetEditor({ forest, reload, hint }) {
+  let draft = [];  // the corners of the zone being drawn, in forest coordinates
+
+  const path = (kind) => `/v1/forests/${forest().id}/${kind}`;
+
+  // The id the REST path takes: the item's own, or the one the collection lists for its name.
+  async function itemPath(kind, item) {
+    if (item.id !== undefined) return `${path(kind)}/${encodeURIComponent(item.id)}`;
+    const stored = listOf(await apiJson(path(kind))).find((other) => other.name === item.name);
+    const id = stored && stored.id !== undefined ? stored.id : item.name;
+    return `${path(kind)}/${encodeURIComponent(id)}`;
+  }
+
+  // ---- drawing over a map ------------------------------------------------------------
+
+  function decorate(svg) {
+    const project = projector(svg);
+    const doc = forest();
+    if (!project || !doc) return;
+    for (const old of svg.querySelectorAll('.fleet-zones, .fleet-marks')) old.remove();
+    const zones = svgEl('g', { class: 'fleet-zones' });
+    for (const zone of zonesOf(doc)) {
+      zones.append(svgEl('polygon', { class: 'zone', 'data-name': zone.name, points: pointsAttribute(project, zone.polygon) },
+        svgEl('title', {}, `No-fly zone ${zone.name}`)));
+    }
+    const frame = svg.querySelector('.frame');
+    if (frame) frame.after(zones); else svg.prepend(zones);
+
+    const marks = svgEl('g', { class: 'fleet-marks' });
+    // A single `base` is the server's own mark; named bases get theirs with the UAV count.
+    for (const base of Array.isArray(doc.bases) ? doc.bases : []) {
+      const [u, v] = project(coordOf(base));
+      const uavs = base.uavs || 1;
+      marks.append(svgEl('g', { class: 'fleet-base', 'data-name': base.name },
+        svgEl('title', {}, `Base ${base.name}: ${uavs} UAV${uavs === 1 ? '' : 's'}`),
+        svgEl('rect', { x: u - 8, y: v - 8, width: 16, height: 16, rx: 3 }),
+        svgEl('text', { x: u + 11, y: v - 9 }, `${base.name} ×${uavs}`)));
+    }
+    if (draft.length && svg.closest('#forest-view')) {
+      const ring = draft.map((c) => project(c).map((n) => n.toFixed(1)).join(',')).join(' ');
+      const group = svgEl('g', { class: 'fleet-draft' }, svgEl('polyline', { points: ring }));
+      draft.forEach((corner, i) => {
+        const [u, v] = project(corner);
+        group.append(svgEl('circle', { class: i === 0 ? 'corner draft-first' : 'corner', cx: u, cy: v, r: i === 0 ? 8 : 5 },
+          svgEl('title', {}, i === 0 ? 'First corner: click it to close the zone' : `Corner ${i + 1}`)));
+      });
+      marks.append(group);
+    }
+    svg.append(marks);
+  }
+
+  function redrawDraft() {
+    const svg = $('forest-view').querySelector('svg');
+    if (svg) decorate(svg);
+    $('zone-finish').disabled = draft.length < 3;
+  }
+
+  // ---- the map tools ---------------------------------------------------------------------
+
+  async function click(tool, at, event) {
+    const corner = [rounded(at.x, at.crs), rounded(at.y, at.crs)];
+    if (tool === 'zone') {
+      if (event.target.closest('.draft-first') && draft.length >= 3) {
+        await finishZone();
+        return;
+      }
+      draft.push(corner);
+      $('zone-corners').value = cornersText(draft);
+      redrawDraft();
+      hint(draft.length < 3 ? `Corner ${draft.length}: click the next one.`
+        : `Corner ${draft.length}: click the first corner or "Finish zone" to close it, Esc to cancel.`);
+      return;
+    }
+    if (tool === 'base') {
+      $('base-x').value = String(corner[0]);
+      $('base-y').value = String(corner[1]);
+      await addBase();
+    }
+  }
+
+  function cancelZone() {
+    if (!draft.length && !$('zone-corners').value) return;
+    draft = [];
+    $('zone-corners').value = '';
+    clearFieldError($('zone-error'), $('zone-form'));
+    redrawDraft();
+  }
+
+  async function finishZone(event) {
+    if (event) event.preventDefault();
+    const doc = forest();
+    const polygon = parseCorners($('zone-corners').value);
+    const error = $('zone-error');
+    if (polygon.length < 3 || polygon.some((c) => c.length !== 2 || !c.every(Number.isFinite))) {
+      showFieldError(error, new Error('A zone needs at least three corners, each two numbers ("x y; x y; x y").'));
+      return;
+    }
+    const name = $('zone-name').value.trim() || freeName('zone', zonesOf(doc).map((z) => z.name));
+    try {
+      await sendJson(path('zones'), 'POST', { name, polygon });
+    } catch (problem) {
+      showFieldError(error, problem, $('zone-form'));
+      return;
+    }
+    draft = [];
+    $('zone-corners').value = '';
+    $('zone-name').value = '';
+    clearFieldError(error, $('zone-form'));
+    await reload();
+    hint(`Added no-fly zone ${name}. Plan again to fly around it.`);
+  }
+
+  async function addBase(event) {
+    if (event) event.preventDefault();
+    const doc = forest();
+    const wgs84 = doc.crs === 'wgs84';
+    const x = Number($('base-x').value), y = Number($('base-y').value);
+    const name = $('base-name').value.trim() || freeName('base', basesOf(doc).map((b) => b.name));
+    const body = wgs84 ? { name, lon: x, lat: y } : { name, x, y };
+    body.uavs = Number($('base-uavs').value || 1);
+    const error = $('base-error');
+    try {
+      await sendJson(path('bases'), 'POST', body);
+    } catch (problem) {
+      showFieldError(error, problem, $('base-form'));
+      return;
+    }
+    clearFieldError(error, $('base-form'));
+    $('base-name').value = '';
+    await reload();
+    hint(`Added base ${name} with ${body.uavs} UAV${body.uavs === 1 ? '' : 's'}.`);
+  }
+
+  function toolHint(tool) {
+    if (tool === 'zone') return 'Click the corners of the no-fly zone; click the first corner again (or "Finish zone") to close it, Esc to cancel.';
+    if (tool === 'base') return 'Click where the new base goes.';
+    return '';
+  }
+
+  // ---- the fleet card ---------------------------------------------------------------------
+
+  function render() {
+    const doc = forest();
+    $('fleet-card').hidden = !doc;
+    if (!doc) return;
+    const wgs84 = doc.crs === 'wgs84';
+    $('base-x-label').textContent = wgs84 ? 'lon' : 'x (km)';
+    $('base-y-label').textContent = wgs84 ? 'lat' : 'y (km)';
+    $('base-x').dataset.field = wgs84 ? 'lon' : 'x';
+    $('base-y').dataset.field = wgs84 ? 'lat' : 'y';
+
+    $('base-list').replaceChildren(...basesOf(doc).map((base, i) => baseRow(base, i)));
+    const zones = zonesOf(doc);
+    $('zone-list').replaceChildren(...zones.map((zone) => zoneRow(zone)));
+    $('zone-empty').hidden = zones.length > 0;
+
+    const uav = doc.uav || {};
+    $('round-minutes').value = doc.round_minutes ?? '';
+    $('turnaround-min').value = uav.turnaround_min ?? '';
+    clearFieldError($('window-error'), $('window-form'));
+  }
+
+  function baseRow(base, i) {
+    const id = `base-uavs-${i}`;
+    const error = el('p', { class: 'field-error', role: 'alert', hidden: true });
+    const uavs = el('input', { id, type: 'number', min: '1', step: '1', value: String(base.uavs || 1),
+                               'data-field': 'uavs', inputmode: 'numeric' });
+    const row = el('li', { 'data-name': base.name },
+      el('span', { class: 'item-name', text: base.name }),
+      el('span', { class: 'muted', text: coordOf(base).join(', ') }),
+      el('label', { for: id, text: 'UAVs' }), uavs,
+      el('button', { type: 'button', class: 'danger', 'aria-label': `Delete base ${base.name}`, text: '×' }),
+      error);
+    uavs.addEventListener('change', () => change(row, error, base, 'PATCH', { uavs: Number(uavs.value) },
+      `Base ${base.name} now has ${uavs.value} UAVs.`));
+    row.querySelector('button').addEventListener('click', () => change(row, error, base, 'DELETE', undefined,
+      `Deleted base ${base.name}.`));
+    return row;
+  }
+
+  function zoneRow(zone) {
+    const error = el('p', { class: 'field-error', role: 'alert', hidden: true });
+    const row = el('li', { 'data-name': zone.name },
+      el('span', { class: 'item-name', text: zone.name }),
+      el('span', { class: 'muted', text: `${zone.polygon.length} corners` }),
+      el('button', { type: 'button', class: 'danger', 'aria-label': `Delete zone ${zone.name}`, text: '×' }),
+      error);
+    row.querySelector('button').addEventListener('click', () =>
+      change(row, error, zone, 'DELETE', undefined, `Deleted no-fly zone ${zone.name}.`, 'zones'));
+    return row;
+  }
+
+  async function change(row, error, item, method, body, done, kind = 'bases') {
+    try {
+      const target = await itemPath(kind, item);
+      if (body === undefined) await api(target, { method });
+      else await sendJson(target, method, body);
+    } catch (problem) {
+      showFieldError(error, problem, row);
+      return;
+    }
+    await reload();
+    hint(done);
+  }
+
+  async function saveWindow(event) {
+    event.preventDefault();
+    const doc = forest();
+    const patch = {};
+    const minutes = $('round-minutes').value.trim();
+    const turnaround = $('turnaround-min').value.trim();
+    const before = doc.round_minutes ?? null;
+    if ((minutes === '' ? null : Number(minutes)) !== before) patch.round_minutes = minutes === '' ? null : Number(minutes);
+    const uav = { ...(doc.uav || {}) };
+    if ((turnaround === '' ? undefined : Number(turnaround)) !== uav.turnaround_min) {
+      if (turnaround === '') delete uav.turnaround_min; else uav.turnaround_min = Number(turnaround);
+      patch.uav = uav;
+    }
+    const error = $('window-error');
+    if (Object.keys(patch).length === 0) {
+      hint('The round window is unchanged.');
+      return;
+    }
+    try {
+      await sendJson(`/v1/forests/${doc.id}`, 'PATCH', patch);
+    } catch (problem) {
+      showFieldError(error, problem, $('window-form'));
+      return;
+    }
+    await reload();
+    hint('Saved the round window. Plan again to fit the rounds in it.');
+  }
+
+  $('zone-form').addEventListener('submit', finishZone);
+  $('zone-cancel').addEventListener('click', () => { cancelZone(); hint('Cancelled the zone.'); });
+  $('zone-corners').addEventListener('input', () => {
+    const corners = parseCorners($('zone-corners').value);
+    draft = corners.every((c) => c.length === 2 && c.every(Number.isFinite)) ? corners : draft;
+    redrawDraft();
+  });
+  $('base-form').addEventListener('submit', addBase);
+  $('window-form').addEventListener('submit', saveWindow);
+  document.addEventListener('keydown', (event) => {
+    if (event.key === 'Escape' && draft.length) {
+      cancelZone();
+      hint('Cancelled the zone.');
+    }
+  });
+
+  return { render, decorate, click, cancelZone, toolHint };
+}

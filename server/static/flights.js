@@ -1,0 +1,156 @@
+// Lookout dashboard: a fleet plan (sorties that name their base and UAV) as the flights of
+// each UAV in its own colour over the route map, a table of the UAVs, and per round a
+// timeline of which UAV flies when.
+import { el, svgEl } from './api.js';
+import { basesOf, coordOf, projector, pointsAttribute } from './fleet.js';
+
+const UAV_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf',
+                     '#7f7f7f', '#bcbd22'];
+const ROUND_DASHES = [null, '9 5', '2 4', '12 4 2 4'];
+
+export const isFleetPlan = (plan) =>
+  Boolean(plan.result) && plan.result.rounds.some((round) => round.sorties.some((s) => !Array.isArray(s)));
+
+export const stopsOf = (sortie) => (Array.isArray(sortie) ? sortie : sortie.points || []);
+
+const uavKey = (base, uav) => `${base}#${uav}`;
+
+// Every UAV of the forest (base by base) and of the plan, each with its colour.
+function uavsOf(plan, forest) {
+  const uavs = new Map();
+  const add = (base, uav) => {
+    const key = uavKey(base, uav);
+    if (!uavs.has(key)) uavs.set(key, { base, uav, colour: UAV_COLOURS[uavs.size % UAV_COLOURS.length] });
+  };
+  for (const base of basesOf(forest)) for (let u = 1; u <= (base.uavs || 1); u += 1) add(base.name, u);
+  for (const round of plan.result.rounds) for (const sortie of round.sorties) add(sortie.base, sortie.uav);
+  return uavs;
+}
+
+// The flown polyline: the plan's path, or base -> stops -> base in straight legs.
+function pathOf(sortie, forest) {
+  if (Array.isArray(sortie.path) && sortie.path.length >= 2) return sortie.path;
+  const base = basesOf(forest).find((b) => b.name === sortie.base) || basesOf(forest)[0];
+  const points = new Map(forest.points.map((p) => [p.name, coordOf(p)]));
+  const home = coordOf(base);
+  return [home, ...stopsOf(sortie).map((name) => points.get(name)).filter(Boolean), home];
+}
+
+function minutesOf(sortie, forest) {
+  if (typeof sortie.minutes === 'number') return sortie.minutes;
+  const speed = forest.uav && forest.uav.speed_kmh;
+  return speed && typeof sortie.km === 'number' ? (sortie.km / speed) * 60 : null;
+}
+
+// Draws each UAV's flights in its colour over the route map, in place of the server's
+// sorties coloured by round; rounds differ by dash pattern.
+export function showFlights(svg, plan, forest) {
+  const project = projector(svg);
+  if (!project) return;
+  const uavs = uavsOf(plan, forest);
+  const server = svg.querySelector('g.sorties');
+  if (server) server.setAttribute('display', 'none');
+  const layer = svgEl('g', { class: 'fleet-flights', fill: 'none', 'stroke-width': 2.5, 'stroke-linejoin': 'round' });
+  plan.result.rounds.forEach((round, r) => {
+    round.sorties.forEach((sortie, s) => {
+      const uav = uavs.get(uavKey(sortie.base, sortie.uav));
+      layer.append(svgEl('polyline', {
+        class: 'flight', 'data-round': r + 1, 'data-sortie': s + 1, 'data-base': sortie.base, 'data-uav': sortie.uav,
+        stroke: uav.colour, 'stroke-dasharray': ROUND_DASHES[r % ROUND_DASHES.length],
+        points: pointsAttribute(project, pathOf(sortie, forest)),
+      }, svgEl('title', {}, `Round ${r + 1}, ${sortie.base} UAV ${sortie.uav}: ${describe(sortie, forest)}`)));
+    });
+  });
+  const marks = svg.querySelector('.fleet-marks');
+  if (marks) marks.before(layer); else svg.append(layer);
+}
+
+function describe(sortie, forest) {
+  const minutes = minutesOf(sortie, forest);
+  const parts = [];
+  if (typeof sortie.km === 'number') parts.push(`${sortie.km.toFixed(1)} km`);
+  if (minutes !== null) parts.push(`${Math.round(minutes)} min`);
+  parts.push(`${stopsOf(sortie).length} stops (${stopsOf(sortie).join(', ')})`);
+  return parts.join(', ');
+}
+
+// The UAV table and the round timelines, or nothing for a plan of one UAV.
+export function renderFleetResult(container, plan, forest) {
+  container.replaceChildren();
+  container.hidden = !isFleetPlan(plan);
+  if (container.hidden) return;
+  const uavs = uavsOf(plan, forest);
+  const flown = new Map([...uavs.keys()].map((key) => [key, { sorties: 0, km: 0 }]));
+  for (const round of plan.result.rounds) {
+    for (const sortie of round.sorties) {
+      const sum = flown.get(uavKey(sortie.base, sortie.uav));
+      sum.sorties += 1;
+      sum.km += sortie.km || 0;
+    }
+  }
+  const rows = [...uavs].map(([key, uav]) => el('tr', { 'data-uav': key },
+    el('td', {}, swatch(uav.colour), `${uav.base} · UAV ${uav.uav}`),
+    el('td', { text: String(flown.get(key).sorties) }),
+    el('td', { text: flown.get(key).km.toFixed(2) })));
+  container.append(el('h3', { text: 'UAVs' }),
+    el('table', { class: 'rounds uav-table' },
+      el('thead', {}, el('tr', {}, el('th', { scope: 'col', text: 'UAV' }), el('th', { scope: 'col', text: 'Sorties' }),
+        el('th', { scope: 'col', text: 'km' }))),
+      el('tbody', {}, ...rows)));
+
+  const turnaround = (forest.uav && forest.uav.turnaround_min) || 0;
+  const roundWindow = typeof forest.round_minutes === 'number' ? forest.round_minutes : null;
+  plan.result.rounds.forEach((round, r) => {
+    container.append(timeline(round, r, uavs, forest, turnaround, roundWindow));
+  });
+}
+
+function swatch(colour) {
+  const mark = el('span', { class: 'swatch' });
+  mark.style.background = colour;
+  return mark;
+}
+
+// One round: a lane per UAV with a bar per sortie, flown one after another with the
+// turnaround between them, on a scale of the round window (or the longest lane).
+function timeline(round, r, uavs, forest, turnaround, roundWindow) {
+  const lanes = new Map([...uavs.keys()].map((key) => [key, []]));
+  let unknown = false;
+  round.sorties.forEach((sortie, s) => {
+    const lane = lanes.get(uavKey(sortie.base, sortie.uav));
+    const minutes = minutesOf(sortie, forest);
+    if (minutes === null) unknown = true;
+    const start = lane.length ? lane[lane.length - 1].end + turnaround : 0;
+    lane.push({ sortie, number: s + 1, start, end: start + (minutes || 0) });
+  });
+  const figure = el('figure', { class: 'timeline', 'data-round': r + 1 },
+    el('figcaption', { text: `Round ${r + 1}: who flies when${roundWindow ? ` (window ${roundWindow} min)` : ''}` }));
+  if (unknown) {
+    figure.append(el('p', { class: 'muted', text: 'Give the UAV a speed (uav.speed_kmh) to see when each one flies.' }));
+    return figure;
+  }
+  const longest = Math.max(1, roundWindow || 0, ...[...lanes.values()].flat().map((bar) => bar.end));
+  const list = el('ul', { class: 'lanes' });
+  for (const [key, bars] of lanes) {
+    const uav = uavs.get(key);
+    const track = el('div', { class: 'track' });
+    if (roundWindow) {
+      const line = el('span', { class: 'window', title: `round window: ${roundWindow} min` });
+      line.style.left = `${(100 * roundWindow) / longest}%`;
+      track.append(line);
+    }
+    for (const bar of bars) {
+      const words = `sortie ${bar.number}: ${Math.round(bar.start)}–${Math.round(bar.end)} min, ` +
+        `${stopsOf(bar.sortie).length} stops`;
+      const block = el('span', { class: 'bar', title: words }, el('span', { class: 'sr-only', text: words }));
+      block.style.left = `${(100 * bar.start) / longest}%`;
+      block.style.width = `${Math.max(0.5, (100 * (bar.end - bar.start)) / longest)}%`;
+      block.style.background = uav.colour;
+      track.append(block);
+    }
+    const idle = bars.length ? '' : ' (not flying)';
+    list.append(el('li', { 'data-uav': key }, el('span', { class: 'lane-name', text: `${uav.base} · ${uav.uav}${idle}` }), track));
+  }
+  figure.append(list, el('p', { class: 'muted axis', text: `0 – ${Math.round(longest)} min from the round's start` }));
+  return figure;
+}
