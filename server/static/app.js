@@ -3,9 +3,9 @@
 // address opens the most recently changed forest and its latest plan.
 import { $, el, ApiError, api, apiJson, allItems, showProblem, clearProblem } from './api.js';
 import { createFleetEditor } from './fleet.js';
-import { isFleetPlan, stopsOf, showFlights, renderFleetResult } from './flights.js';
+import { isFleetPlan, showFlights } from './flights.js';
+import { renderResult } from './result.js';
 
-const ROUND_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
 const POLL_MS = 600;
 const CONVERGENCE_REFRESH_MS = 2000;
 
@@ -17,6 +17,7 @@ const state = {
   pollTimer: null,
   lastConvergenceAt: 0,
   busy: false,
+  opening: Promise.resolve(),  // the address being opened, after those visited before it
 };
 
 function hint(text) { $('map-hint').textContent = text || ''; }
@@ -56,7 +57,14 @@ function setAddress(hash, { replace = false } = {}) {
   else history.pushState(null, '', hash);
 }
 
-async function openAddress() {
+// Addresses open one after another, in the order they were visited (back, back, forward
+// quickly must end on the last one, not on whichever loaded last).
+function openAddress() {
+  state.opening = state.opening.then(openCurrentAddress);
+  return state.opening;
+}
+
+async function openCurrentAddress() {
   const target = addressOf(window.location.hash);
   try {
     clearProblem();
@@ -84,13 +92,13 @@ async function openLatest() {
     (b.updated_at > a.updated_at || (b.updated_at === a.updated_at && b.id > a.id) ? b : a));
   const plans = await allItems(`/v1/forests/${latest.id}/plans?limit=200`);
   if (plans.length === 0) {
-    await selectForest(latest.id);
     setAddress(`#/forests/${latest.id}`, { replace: true });
+    await selectForest(latest.id);
     return;
   }
   const newest = plans.reduce((a, b) => (b.id > a.id ? b : a));
-  await openPlan(newest.id);
   setAddress(`#/plans/${newest.id}`, { replace: true });
+  await openPlan(newest.id);
 }
 
 async function openPlan(id) {
@@ -238,8 +246,8 @@ async function createForest() {
     $('forest-text').value = '';
     $('forest-file').value = '';
     $('create-details').open = false;
-    await selectForest(created.id);
     setAddress(`#/forests/${created.id}`);
+    await selectForest(created.id);
     hint(`Created forest ${created.name} (id ${created.id}).`);
   });
 }
@@ -429,7 +437,7 @@ async function showPlan(plan) {
     if (plan.status === 'cancelled') hint(`Plan ${plan.id} was cancelled before it found a route.`);
     return;
   }
-  renderResult(plan);
+  renderResult(plan, state.forest);
   $('tab-route').disabled = false;
   const route = await loadSvg($('route-view'), `/v1/plans/${plan.id}/route.svg`);
   fleet.decorate(route);
@@ -439,92 +447,11 @@ async function showPlan(plan) {
   await loadSvg($('convergence-view'), `/v1/plans/${plan.id}/convergence.svg`);
 }
 
-function fileStem() {
-  const name = (state.forest && state.forest.name) || 'forest';
-  const stem = name.replace(/[^A-Za-z0-9._-]/g, '-');
-  return /^\.*$/.test(stem) ? 'forest' : stem;
-}
-
-function renderResult(plan) {
-  const result = plan.result;
-  const total = $('total-km');
-  total.textContent = `${result.total_km.toFixed(2)} km`;
-  total.setAttribute('data-km', String(result.total_km));
-  const notes = [];
-  if (result.flight_minutes !== undefined) notes.push(`${Math.round(result.flight_minutes)} min flying`);
-  if (plan.partial) notes.push('best so far: the run was stopped');
-  if (result.proven_optimal) notes.push('proven optimal');
-  else if (typeof result.lower_bound_km === 'number') {
-    notes.push(`at most ${result.gap_pct.toFixed(2)} % above the best possible (bound ${result.lower_bound_km.toFixed(2)} km)`);
-  }
-  notes.push(`plan ${plan.id}, ${plan.algorithm}, seed ${plan.seed}`);
-  $('result-note').textContent = `(${notes.join('; ')})`;
-  const link = new URL(`#/plans/${plan.id}`, window.location.href).href;
-  $('plan-link').href = link;
-  $('plan-link').textContent = link;
-
-  const body = $('rounds-body');
-  body.replaceChildren();
-  result.rounds.forEach((round, r) => {
-    const swatch = el('span', { class: 'swatch' });
-    swatch.style.background = ROUND_COLOURS[r % ROUND_COLOURS.length];
-    body.append(el('tr', {},
-      el('td', {}, swatch, String(r + 1)),
-      el('td', { text: round.distance_km.toFixed(2) }),
-      el('td', { text: `${round.sorties.length} × (${round.sorties.map((s) => stopsOf(s).length).join(' + ')} stops)` })));
-  });
-  renderFleetResult($('fleet-result'), plan, state.forest);
-  renderMissions(plan);
-
-  const stem = `${fileStem()}-plan${plan.id}`;
-  const downloads = [
-    ['GeoJSON (sorties and stops)', `/v1/plans/${plan.id}/geojson`, `${stem}.geojson`],
-    ['Route picture (SVG)', `/v1/plans/${plan.id}/route.svg`, `${stem}-route.svg`],
-    ['Convergence chart (SVG)', `/v1/plans/${plan.id}/convergence.svg`, `${stem}-convergence.svg`],
-    ['Plan document (JSON)', `/v1/plans/${plan.id}`, `${stem}.json`],
-  ];
-  if (state.forest && state.forest.crs === 'wgs84') downloads.push(['Google Earth (KML)', `/v1/plans/${plan.id}/route.kml`, `${stem}.kml`]);
-  $('downloads').replaceChildren(...downloads.map(([text, href, download]) =>
-    el('li', {}, el('a', { href, download, text }))));
-  $('result-card').dataset.planId = String(plan.id);
-  $('result-card').hidden = false;
-}
-
-function renderMissions(plan) {
-  const missions = $('missions');
-  missions.replaceChildren();
-  if (!state.forest || state.forest.crs !== 'wgs84') {
-    missions.append(el('p', { class: 'muted',
-      text: 'Mission files and KML need a wgs84 forest (lon/lat); this one is planar (km).' }));
-    return;
-  }
-  const altitude = el('input', { id: 'alt-m', type: 'number', min: '1', max: '1000', step: 'any', value: '60' });
-  missions.append(el('h3', { text: 'Mission files (QGroundControl)' }),
-    el('label', { for: 'alt-m', text: 'Altitude above home (m)' }), altitude);
-  const list = el('ul');
-  const links = [];
-  plan.result.rounds.forEach((round, r) => {
-    round.sorties.forEach((sortie, s) => {
-      const base = `/v1/plans/${plan.id}/sorties/${r + 1}/${s + 1}`;
-      const name = `${fileStem()}-r${r + 1}-s${s + 1}`;
-      const planLink = el('a', { href: `${base}/mission.plan`, download: `${name}.plan`, text: '.plan' });
-      const wplLink = el('a', { href: `${base}/mission.waypoints`, download: `${name}.waypoints`, text: '.waypoints' });
-      links.push([planLink, `${base}/mission.plan`], [wplLink, `${base}/mission.waypoints`]);
-      const who = Array.isArray(sortie) ? '' : ` by ${sortie.base} UAV ${sortie.uav}`;
-      list.append(el('li', {}, `Round ${r + 1}, sortie ${s + 1}${who} (${stopsOf(sortie).length} stops): `,
-        planLink, ' ', wplLink));
-    });
-  });
-  altitude.addEventListener('input', () => {
-    const alt = encodeURIComponent(altitude.value);
-    for (const [link, path] of links) link.href = `${path}?alt_m=${alt}`;
-  });
-  missions.append(list);
-}
-
 async function refreshPlanList() {
-  if (!state.forest) return;
-  const plans = (await allItems(`/v1/forests/${state.forest.id}/plans?limit=200`)).reverse();
+  const forest = state.forest;
+  if (!forest) return;
+  const plans = (await allItems(`/v1/forests/${forest.id}/plans?limit=200`)).reverse();
+  if (state.forest !== forest) return;  // another forest opened meanwhile
   const list = $('plan-list');
   list.replaceChildren();
   for (const plan of plans) {
