@@ -48,8 +48,8 @@ export function showFlights(svg, plan, forest) {
   const project = projector(svg);
   if (!project) return;
   const uavs = uavsOf(plan, forest);
-  const server = svg.querySelector('g.sorties');
-  if (server) server.setAttribute('display', 'none');
+  // The server's sorties and legend swatches are coloured by round: these replace them.
+  for (const byRound of svg.querySelectorAll('g.sorties, g.round-legend path')) byRound.setAttribute('display', 'none');
   const layer = svgEl('g', { class: 'fleet-flights', fill: 'none', 'stroke-width': 2.5, 'stroke-linejoin': 'round' });
   plan.result.rounds.forEach((round, r) => {
     round.sorties.forEach((sortie, s) => {
@@ -148,7 +148,7 @@ function timeline(round, r, uavs, forest, turnaround, roundWindow) {
       block.style.background = uav.colour;
       track.append(block);
     }
-    const idle = bars.length ? '' : ' (not flying)';
+    const idle = bars.length ? '' : ' (idle)';
     list.append(el('li', { 'data-uav': key }, el('span', { class: 'lane-name', text: `${uav.base} · ${uav.uav}${idle}` }), track));
   }
   figure.append(list, el('p', { class: 'muted axis', text: `0 – ${Math.round(longest)} min from the round's start` }));

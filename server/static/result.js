@@ -1,7 +1,7 @@
 // Lookout dashboard: a finished plan's result card: the total, the rounds, the UAVs and
 // their timelines (fleet plans), mission files per sortie and the downloads.
 import { $, el } from './api.js';
-import { stopsOf, renderFleetResult } from './flights.js';
+import { isFleetPlan, stopsOf, renderFleetResult } from './flights.js';
 
 const ROUND_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
 
@@ -31,11 +31,13 @@ export function renderResult(plan, forest) {
 
   const body = $('rounds-body');
   body.replaceChildren();
+  // A fleet plan's colours are its UAVs' (see the UAV table); a plain plan's, its rounds'.
+  const fleet = isFleetPlan(plan);
   result.rounds.forEach((round, r) => {
     const swatch = el('span', { class: 'swatch' });
     swatch.style.background = ROUND_COLOURS[r % ROUND_COLOURS.length];
     body.append(el('tr', {},
-      el('td', {}, swatch, String(r + 1)),
+      el('td', {}, fleet ? '' : swatch, String(r + 1)),
       el('td', { text: round.distance_km.toFixed(2) }),
       el('td', { text: `${round.sorties.length} × (${round.sorties.map((s) => stopsOf(s).length).join(' + ')} stops)` })));
   });
