@@ -2,7 +2,7 @@
 // over the server's map, added by clicking on it (or by typing coordinates), listed with
 // their UAV counts, and the round window (round_minutes, uav.turnaround_min). Errors of
 // the server appear beside the form or row they concern.
-import { $, el, svgEl, api, apiJson, sendJson, showFieldError, clearFieldError } from './api.js';
+import { $, el, svgEl, ApiError, api, apiJson, sendJson, showFieldError, clearFieldError } from './api.js';
 
 // The bases of a forest document: `bases`, or its single `base` (named "base").
 export function basesOf(forest) {
@@ -41,19 +41,17 @@ function freeName(prefix, taken) {
   for (let n = 1; ; n += 1) if (!used.has(`${prefix}${n}`)) return `${prefix}${n}`;
 }
 
-const listOf = (body) => (Array.isArray(body) ? body : body.items || []);
-
 export function createFleetEditor({ forest, reload, hint }) {
   let draft = [];  // the corners of the zone being drawn, in forest coordinates
 
   const path = (kind) => `/v1/forests/${forest().id}/${kind}`;
 
-  // The id the REST path takes: the item's own, or the one the collection lists for its name.
+  // The REST path of a base or zone of the document, which names them; the collection
+  // gives their ids.
   async function itemPath(kind, item) {
-    if (item.id !== undefined) return `${path(kind)}/${encodeURIComponent(item.id)}`;
-    const stored = listOf(await apiJson(path(kind))).find((other) => other.name === item.name);
-    const id = stored && stored.id !== undefined ? stored.id : item.name;
-    return `${path(kind)}/${encodeURIComponent(id)}`;
+    const stored = (await apiJson(path(kind))).items.find((other) => other.name === item.name);
+    if (!stored) throw new ApiError(`${item.name} is gone`, 'another change removed or renamed it; reload the page');
+    return `${path(kind)}/${stored.id}`;
   }
 
   // ---- drawing over a map ------------------------------------------------------------
