@@ -46,9 +46,10 @@ export function createFleetEditor({ forest, reload, hint }) {
 
   const path = (kind) => `/v1/forests/${forest().id}/${kind}`;
 
-  // The REST path of a base or zone of the document, which names them; the collection
-  // gives their ids.
+  // The REST path of a base or zone: by its id, or (a document without ids) by finding
+  // its name in the collection.
   async function itemPath(kind, item) {
+    if (item.id !== undefined) return `${path(kind)}/${item.id}`;
     const stored = (await apiJson(path(kind))).items.find((other) => other.name === item.name);
     if (!stored) throw new ApiError(`${item.name} is gone`, 'another change removed or renamed it; reload the page');
     return `${path(kind)}/${stored.id}`;

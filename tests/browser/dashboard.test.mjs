@@ -171,7 +171,7 @@ test('dashboard: create a forest, plan it, see the route and the same total as t
 
   await page.selectOption('#algorithm', 'memetic');
   await page.fill('#seed', '7');
-  await page.fill('#time-limit', '3');
+  await page.fill('#time-limit', '1');
   await page.click('#plan-button');
   await page.waitForSelector('#progress:not([hidden])');
   await page.waitForSelector('#result-card:not([hidden])', { timeout: PLAN_TIMEOUT_MS });
@@ -282,5 +282,100 @@ test('dashboard: every plan and forest view has an address that opens it again',
   await page.waitForSelector('#problem:not([hidden])');
   assert.match(await page.textContent('#problem'), /Could not open plan 999999/);
   problems.length = 0;  // Chromium logs the refused request itself; that one was meant.
+  await page.close();
+});
+
+test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline, add bases by clicking', async () => {
+  // Points around an empty middle, where the zone goes.
+  const forest = await apiPost('/v1/forests', {
+    name: 'fleet-by-hand', crs: 'planar', rounds: 1, base: { x: 0, y: 0 }, uav: { speed_kmh: 60 },
+    points: [[1, 8], [8, 8], [9, 3], [2, 4], [5, 9]].map(([x, y], i) => ({ name: `P${i + 1}`, level: i % 2 ? 'low' : 'high', x, y })),
+  });
+  const page = await context.newPage();
+  const problems = watch(page);
+  await page.goto(`${baseUrl}/#/forests/${forest.id}`);
+  await page.waitForSelector('#map-title:has-text("fleet-by-hand")');
+  const map = '#forest-view svg';
+
+  // Esc drops a zone half drawn.
+  await page.check('input[name=tool][value=zone]');
+  for (const corner of [[4, 3], [6, 3]]) {
+    const at = await screenOf(page, map, corner);
+    await page.mouse.click(at.x, at.y);
+  }
+  assert.equal(await page.locator(`${map} .fleet-draft .corner`).count(), 2);
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => !document.querySelector('#forest-view svg .fleet-draft'));
+
+  // Four corners, then the first one again closes the zone.
+  await page.fill('#zone-name', 'burn');
+  const corners = [[4, 3], [6.5, 3], [6.5, 6], [4, 6]];
+  for (const corner of [...corners, corners[0]]) {
+    const at = await screenOf(page, map, corner);
+    await page.mouse.click(at.x, at.y);
+  }
+  await page.waitForSelector('#zone-list li[data-name="burn"]');
+  await page.waitForSelector(`${map} .fleet-zones polygon[data-name="burn"]`);
+  const zoned = await apiJson(`/v1/forests/${forest.id}`);
+  const zone = (zoned.no_fly || []).find((z) => z.name === 'burn');
+  assert.ok(zone, `the server stored the zone: ${JSON.stringify(zoned.no_fly)}`);
+  assert.equal(zone.polygon.length, 4);
+  zone.polygon.forEach(([x, y], i) => {
+    assert.ok(Math.hypot(x - corners[i][0], y - corners[i][1]) < 0.1, `corner ${i + 1} at ${x}, ${y}`);
+  });
+
+  // The round window, typed in the fleet card.
+  await page.fill('#round-minutes', '90');
+  await page.fill('#turnaround-min', '5');
+  await page.click('#window-save');
+  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('Saved the round window'));
+  const windowed = await apiJson(`/v1/forests/${forest.id}`);
+  assert.equal(windowed.round_minutes, 90);
+  assert.equal(windowed.uav.turnaround_min, 5);
+
+  // A plan of the zoned forest: its flights in the UAV's colour and the round's timeline.
+  await page.selectOption('#algorithm', 'exact');
+  await page.click('#plan-button');
+  await page.waitForSelector('#result-card:not([hidden]) #fleet-result:not([hidden])', { timeout: PLAN_TIMEOUT_MS });
+  const plan = await apiJson(`/v1/plans/${await page.getAttribute('#result-card', 'data-plan-id')}`);
+  const sorties = plan.result.rounds.flatMap((round) => round.sorties);
+  assert.ok(sorties.length > 0 && sorties.every((s) => s.base === 'base' && s.uav === 1), JSON.stringify(sorties));
+  assert.equal(await page.locator('#route-view svg polyline.flight[data-uav="1"]').count(), sorties.length);
+  assert.equal(await page.locator('#fleet-result .timeline li[data-uav="base#1"] .bar').count(), sorties.length);
+  await page.screenshot({ path: path.join(screenshots, 'dashboard-fleet-plan.png') });
+  await page.click('#tab-forest');
+
+  // A base by clicking, with two UAVs; then three, in its row.
+  await page.check('input[name=tool][value=base]');
+  await page.fill('#base-name', 'east');
+  await page.fill('#base-uavs', '2');
+  const east = await screenOf(page, map, [9, 0.5]);
+  await page.mouse.click(east.x, east.y);
+  await page.waitForSelector('#base-list li[data-name="east"]');
+  let bases = (await apiJson(`/v1/forests/${forest.id}`)).bases || [];
+  const stored = bases.find((b) => b.name === 'east');
+  assert.ok(stored && stored.uavs === 2, `the server stored base east with 2 UAVs: ${JSON.stringify(bases)}`);
+  assert.ok(Math.hypot(stored.x - 9, stored.y - 0.5) < 0.1, `east at ${stored.x}, ${stored.y}`);
+  await page.fill('#base-list li[data-name="east"] input[type=number]', '3');
+  await page.press('#base-list li[data-name="east"] input[type=number]', 'Enter');
+  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('east now has 3'));
+  bases = (await apiJson(`/v1/forests/${forest.id}`)).bases;
+  assert.equal(bases.find((b) => b.name === 'east').uavs, 3);
+
+  // A refused change: the server's reason appears in the base's own row, nothing is stored.
+  const row = '#base-list li[data-name="east"]';
+  await page.fill(`${row} input[type=number]`, '0');
+  await page.press(`${row} input[type=number]`, 'Enter');
+  await page.waitForSelector(`${row} .field-error:not([hidden])`);
+  assert.match(await page.textContent(`${row} .field-error`), /uavs/);
+  assert.equal(await page.getAttribute(`${row} input[type=number]`, 'aria-invalid'), 'true');
+  assert.equal((await apiJson(`/v1/forests/${forest.id}`)).bases.find((b) => b.name === 'east').uavs, 3);
+
+  await page.screenshot({ path: path.join(screenshots, 'dashboard-fleet.png') });
+  await page.click('#zone-list li[data-name="burn"] button[aria-label="Delete zone burn"]');
+  await page.waitForSelector('#zone-list li[data-name="burn"]', { state: 'detached' });
+  assert.deepEqual((await apiJson(`/v1/forests/${forest.id}`)).no_fly || [], []);
+  problems.splice(0, problems.length, ...problems.filter((p) => !/status of 422/.test(p)));
+  assert.deepEqual(problems, []);
   await page.close();
 });
