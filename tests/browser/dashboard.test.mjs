@@ -2,13 +2,15 @@
 // Starts `lookout serve` on a free port with a fresh database (or uses LOOKOUT_URL),
 // creates a forest from bench/instances/case3-s01.json through the page, plans it, waits
 // for success, checks the drawn route and the total against the API, edits points by
-// clicking on the map, and saves screenshots for people to look at.
+// clicking on the map, opens views by their addresses (#/plans/{id}, #/forests/{id}, the
+// bare root), draws a no-fly zone and adds a base by clicking, and saves screenshots for
+// people to look at.
 //
 //   LOOKOUT_BINARY=build/lookout LOOKOUT_SCREENSHOT_DIR=build node --test tests/browser/dashboard.test.mjs
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
-import { mkdtempSync, rmSync, mkdirSync, existsSync } from 'node:fs';
+import { mkdtempSync, rmSync, mkdirSync, existsSync, readFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
@@ -62,6 +64,38 @@ async function apiJson(pathname) {
   assert.equal(response.status, 200, `GET ${pathname}`);
   return response.json();
 }
+
+async function apiPost(pathname, body) {
+  const response = await fetch(`${baseUrl}${pathname}`, {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+  assert.ok(response.status === 201 || response.status === 202, `POST ${pathname}: ${response.status} ${await response.clone().text()}`);
+  return response.json();
+}
+
+async function planAndWait(forestId, request) {
+  const queued = await apiPost(`/v1/forests/${forestId}/plans`, request);
+  for (const deadline = Date.now() + PLAN_TIMEOUT_MS; Date.now() < deadline;) {
+    const plan = await apiJson(`/v1/plans/${queued.id}`);
+    if (plan.status !== 'queued' && plan.status !== 'running') return plan;
+    await new Promise((resolve) => setTimeout(resolve, 100));
+  }
+  throw new Error(`plan ${queued.id} did not finish`);
+}
+
+// Where forest coordinates [x, y] are on the screen, by the projection the map carries.
+function screenOf(page, selector, [x, y]) {
+  return page.evaluate(({ selector, x, y }) => {
+    const svg = document.querySelector(selector);
+    const get = (name) => Number(svg.getAttribute(name));
+    const point = svg.createSVGPoint();
+    point.x = (x - get('data-x0')) * get('data-sx');
+    point.y = (get('data-y0') - y) * get('data-sy');
+    const screen = point.matrixTransform(svg.getScreenCTM());
+    return { x: screen.x, y: screen.y };
+  }, { selector, x, y });
+}
+
+const hashOf = (page) => new URL(page.url()).hash;
 
 before(async () => {
   scratch = mkdtempSync(path.join(tmpdir(), 'lookout-browser-'));
@@ -132,17 +166,19 @@ test('dashboard: create a forest, plan it, see the route and the same total as t
   await page.click('#create-forest');
   await page.waitForSelector('#map-title:has-text("case3-s01")');
   await page.waitForSelector('#forest-view svg g.point');
+  assert.match(hashOf(page), /^#\/forests\/\d+$/, 'a created forest has its address');
   assert.equal(await page.locator('#forest-view svg g.point').count(), 60);
 
   await page.selectOption('#algorithm', 'memetic');
   await page.fill('#seed', '7');
-  await page.fill('#time-limit', '3');
+  await page.fill('#time-limit', '1');
   await page.click('#plan-button');
   await page.waitForSelector('#progress:not([hidden])');
   await page.waitForSelector('#result-card:not([hidden])', { timeout: PLAN_TIMEOUT_MS });
   await page.waitForSelector('#route-view svg path.sortie');
 
   const planId = await page.getAttribute('#result-card', 'data-plan-id');
+  assert.equal(hashOf(page), `#/plans/${planId}`, 'a plan has its address');
   const plan = await apiJson(`/v1/plans/${planId}`);
   assert.equal(plan.status, 'succeeded');
   assert.equal(plan.seed, 7);
@@ -185,14 +221,161 @@ test('dashboard: a narrow phone screen shows the same plan without sideways scro
   await page.setViewportSize({ width: 390, height: 844 });
   await page.goto(`${baseUrl}/`);
   await page.click('#forest-list li .pick');
-  await page.waitForSelector('#history-card:not([hidden]) #plan-list button');
-  await page.click('#plan-list button');
-  await page.waitForSelector('#route-view svg path.sortie');
+  await page.waitForSelector('#history-card:not([hidden]) #plan-list a');
+  await page.click('#plan-list a');
+  await page.waitForSelector('#route-view:not([hidden]) svg path.sortie');
   const widths = await page.evaluate(() => ({ page: document.documentElement.scrollWidth, view: window.innerWidth }));
   assert.ok(widths.page <= widths.view, `the page is ${widths.page} px wide on a ${widths.view} px screen`);
   const map = await page.locator('#route-view svg').boundingBox();
   assert.ok(map.width > 300 && map.width <= 390, `the route fills the screen width (${map.width} px)`);
   await page.screenshot({ path: path.join(screenshots, 'dashboard-phone.png'), fullPage: true });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('dashboard: every plan and forest view has an address that opens it again', async () => {
+  const older = (await apiJson('/v1/plans?status=succeeded&limit=1')).items[0];
+  assert.ok(older, 'the first test left a plan behind');
+  // A newer forest with a newer plan: the bare address must open these.
+  const forest = await apiPost('/v1/forests', JSON.parse(readFileSync(path.join(repo, 'bench', 'instances', 'case1-s01.json'), 'utf8')));
+  const newest = await planAndWait(forest.id, { algorithm: 'memetic', seed: 3, time_limit_s: 0.5 });
+  assert.equal(newest.status, 'succeeded');
+
+  const page = await context.newPage();
+  const problems = watch(page);
+  await page.goto(`${baseUrl}/`);
+  await page.waitForSelector(`#result-card[data-plan-id="${newest.id}"]:not([hidden])`);
+  assert.equal(hashOf(page), `#/plans/${newest.id}`, 'the root lands on the latest plan and says so');
+  assert.match(await page.textContent('#map-title'), /case1-s01/);
+  assert.equal((await page.textContent('#total-km')).trim(), `${newest.result.total_km.toFixed(2)} km`);
+
+  // A link pasted in a new tab: the older plan, of the other forest.
+  const tab = await context.newPage();
+  const tabProblems = watch(tab);
+  await tab.goto(`${baseUrl}/#/plans/${older.id}`);
+  await tab.waitForSelector(`#result-card[data-plan-id="${older.id}"]:not([hidden])`);
+  await tab.waitForSelector('#route-view:not([hidden]) svg path.sortie');
+  assert.match(await tab.textContent('#map-title'), /case3-s01/);
+  assert.equal(await tab.getAttribute('#plan-link', 'href'), `${baseUrl}/#/plans/${older.id}`);
+  await tab.reload();
+  await tab.waitForSelector(`#result-card[data-plan-id="${older.id}"]:not([hidden])`);
+  assert.deepEqual(tabProblems, []);
+  await tab.close();
+
+  // Following links in the page, then back and forward through them.
+  await page.click(`#forest-list li[data-id="${older.forest_id}"] .pick`);
+  await page.waitForSelector('#map-title:has-text("case3-s01")');
+  await page.waitForSelector('#result-card', { state: 'hidden' });
+  assert.equal(hashOf(page), `#/forests/${older.forest_id}`);
+  await page.click(`#plan-list a[href="#/plans/${older.id}"]`);
+  await page.waitForSelector(`#result-card[data-plan-id="${older.id}"]:not([hidden])`);
+  await page.goBack();
+  await page.waitForSelector('#result-card', { state: 'hidden' });
+  assert.equal(hashOf(page), `#/forests/${older.forest_id}`);
+  await page.goBack();
+  await page.waitForSelector(`#result-card[data-plan-id="${newest.id}"]:not([hidden])`);
+  await page.goForward();
+  await page.waitForSelector('#map-title:has-text("case3-s01")');
+
+  // An address of nothing says so.
+  await page.goto(`${baseUrl}/#/plans/999999`);
+  await page.waitForSelector('#problem:not([hidden])');
+  assert.match(await page.textContent('#problem'), /Could not open plan 999999/);
+  problems.length = 0;  // Chromium logs the refused request itself; that one was meant.
+  await page.close();
+});
+
+test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline, add bases by clicking', async () => {
+  // Points around an empty middle, where the zone goes.
+  const forest = await apiPost('/v1/forests', {
+    name: 'fleet-by-hand', crs: 'planar', rounds: 1, base: { x: 0, y: 0 }, uav: { speed_kmh: 60 },
+    points: [[1, 8], [8, 8], [9, 3], [2, 4], [5, 9]].map(([x, y], i) => ({ name: `P${i + 1}`, level: i % 2 ? 'low' : 'high', x, y })),
+  });
+  const page = await context.newPage();
+  const problems = watch(page);
+  await page.goto(`${baseUrl}/#/forests/${forest.id}`);
+  await page.waitForSelector('#map-title:has-text("fleet-by-hand")');
+  const map = '#forest-view svg';
+
+  // Esc drops a zone half drawn.
+  await page.check('input[name=tool][value=zone]');
+  for (const corner of [[4, 3], [6, 3]]) {
+    const at = await screenOf(page, map, corner);
+    await page.mouse.click(at.x, at.y);
+  }
+  assert.equal(await page.locator(`${map} .fleet-draft .corner`).count(), 2);
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => !document.querySelector('#forest-view svg .fleet-draft'));
+
+  // Four corners, then the first one again closes the zone.
+  await page.fill('#zone-name', 'burn');
+  const corners = [[4, 3], [6.5, 3], [6.5, 6], [4, 6]];
+  for (const corner of [...corners, corners[0]]) {
+    const at = await screenOf(page, map, corner);
+    await page.mouse.click(at.x, at.y);
+  }
+  await page.waitForSelector('#zone-list li[data-name="burn"]');
+  await page.waitForSelector(`${map} .fleet-zones polygon[data-name="burn"]`);
+  const zoned = await apiJson(`/v1/forests/${forest.id}`);
+  const zone = (zoned.no_fly || []).find((z) => z.name === 'burn');
+  assert.ok(zone, `the server stored the zone: ${JSON.stringify(zoned.no_fly)}`);
+  assert.equal(zone.polygon.length, 4);
+  zone.polygon.forEach(([x, y], i) => {
+    assert.ok(Math.hypot(x - corners[i][0], y - corners[i][1]) < 0.1, `corner ${i + 1} at ${x}, ${y}`);
+  });
+
+  // The round window, typed in the fleet card.
+  await page.fill('#round-minutes', '90');
+  await page.fill('#turnaround-min', '5');
+  await page.click('#window-save');
+  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('Saved the round window'));
+  const windowed = await apiJson(`/v1/forests/${forest.id}`);
+  assert.equal(windowed.round_minutes, 90);
+  assert.equal(windowed.uav.turnaround_min, 5);
+
+  // A plan of the zoned forest: its flights in the UAV's colour and the round's timeline.
+  await page.selectOption('#algorithm', 'exact');
+  await page.click('#plan-button');
+  await page.waitForSelector('#result-card:not([hidden]) #fleet-result:not([hidden])', { timeout: PLAN_TIMEOUT_MS });
+  const plan = await apiJson(`/v1/plans/${await page.getAttribute('#result-card', 'data-plan-id')}`);
+  const sorties = plan.result.rounds.flatMap((round) => round.sorties);
+  assert.ok(sorties.length > 0 && sorties.every((s) => s.base === 'base' && s.uav === 1), JSON.stringify(sorties));
+  assert.equal(await page.locator('#route-view svg polyline.flight[data-uav="1"]').count(), sorties.length);
+  assert.equal(await page.locator('#fleet-result .timeline li[data-uav="base#1"] .bar').count(), sorties.length);
+  await page.screenshot({ path: path.join(screenshots, 'dashboard-fleet-plan.png') });
+  await page.click('#tab-forest');
+
+  // A base by clicking, with two UAVs; then three, in its row.
+  await page.check('input[name=tool][value=base]');
+  await page.fill('#base-name', 'east');
+  await page.fill('#base-uavs', '2');
+  const east = await screenOf(page, map, [9, 0.5]);
+  await page.mouse.click(east.x, east.y);
+  await page.waitForSelector('#base-list li[data-name="east"]');
+  let bases = (await apiJson(`/v1/forests/${forest.id}`)).bases || [];
+  const stored = bases.find((b) => b.name === 'east');
+  assert.ok(stored && stored.uavs === 2, `the server stored base east with 2 UAVs: ${JSON.stringify(bases)}`);
+  assert.ok(Math.hypot(stored.x - 9, stored.y - 0.5) < 0.1, `east at ${stored.x}, ${stored.y}`);
+  await page.fill('#base-list li[data-name="east"] input[type=number]', '3');
+  await page.press('#base-list li[data-name="east"] input[type=number]', 'Enter');
+  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('east now has 3'));
+  bases = (await apiJson(`/v1/forests/${forest.id}`)).bases;
+  assert.equal(bases.find((b) => b.name === 'east').uavs, 3);
+
+  // A refused change: the server's reason appears in the base's own row, nothing is stored.
+  const row = '#base-list li[data-name="east"]';
+  await page.fill(`${row} input[type=number]`, '0');
+  await page.press(`${row} input[type=number]`, 'Enter');
+  await page.waitForSelector(`${row} .field-error:not([hidden])`);
+  assert.match(await page.textContent(`${row} .field-error`), /uavs/);
+  assert.equal(await page.getAttribute(`${row} input[type=number]`, 'aria-invalid'), 'true');
+  assert.equal((await apiJson(`/v1/forests/${forest.id}`)).bases.find((b) => b.name === 'east').uavs, 3);
+
+  await page.screenshot({ path: path.join(screenshots, 'dashboard-fleet.png') });
+  await page.click('#zone-list li[data-name="burn"] button[aria-label="Delete zone burn"]');
+  await page.waitForSelector('#zone-list li[data-name="burn"]', { state: 'detached' });
+  assert.deepEqual((await apiJson(`/v1/forests/${forest.id}`)).no_fly || [], []);
+  problems.splice(0, problems.length, ...problems.filter((p) => !/status of 422/.test(p)));
   assert.deepEqual(problems, []);
   await page.close();
 });
