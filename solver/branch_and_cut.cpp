@@ -5,17 +5,19 @@
 #include <CbcCutGenerator.hpp>
 #include <CbcEventHandler.hpp>
 #include <CglCutGenerator.hpp>
-#include <CoinPackedMatrix.hpp>
+#include <CoinPackedVector.hpp>
+#include <ClpEventHandler.hpp>
 #include <OsiAuxInfo.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <OsiCuts.hpp>
 #include <OsiRowCut.hpp>
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
+#include "solver/branch_and_cut_lp.h"
 #include "solver/min_cut.h"
 
 namespace lookout::solver {
@@ -29,108 +31,14 @@ constexpr double kViolation = 1e-4;
 constexpr double kSupport = 1e-7;
 // Two plans closer than this are the same length (the validator's tolerance).
 constexpr double kSameKm = 1e-6;
-
-// Where each variable lives. Columns: x[r][e] for every allowed edge e, then y[r][l]
-// for every low point l, then z[r] = the sorties of round r (half the base degree).
-// Rows: a degree row per round and node (node 0: the base, against 2 z[r]), then one
-// assignment row per low point, then the symmetry rows.
-class Layout {
-  public:
-    explicit Layout(const Instance& instance)
-        : instance_(instance), nodes_(instance.node_count()), rounds_(instance.rounds()),
-          low_count_(static_cast<int>(instance.low().size())) {
-        edge_of_.assign(static_cast<std::size_t>(nodes_ * nodes_), -1);
-        for (int i = 0; i < nodes_; ++i)
-            for (int j = i + 1; j < nodes_; ++j) {
-                if (!instance.leg_ok(instance.km(i, j))) {
-                    legs_dropped_ = true;
-                    continue;
-                }
-                edge_of_[static_cast<std::size_t>(i * nodes_ + j)] = static_cast<int>(ends_.size());
-                edge_of_[static_cast<std::size_t>(j * nodes_ + i)] = static_cast<int>(ends_.size());
-                ends_.emplace_back(i, j);
-            }
-        low_of_node_.assign(static_cast<std::size_t>(nodes_), -1);
-        for (int l = 0; l < low_count_; ++l) low_of_node_[static_cast<std::size_t>(instance.low()[static_cast<std::size_t>(l)])] = l;
-    }
-
-    const Instance& instance() const { return instance_; }
-    int nodes() const { return nodes_; }
-    int rounds() const { return rounds_; }
-    int low_count() const { return low_count_; }
-    int edge_count() const { return static_cast<int>(ends_.size()); }
-    // Without dropped legs one closed tour per round is optimal (triangle inequality),
-    // so z[r] <= 1; with them a round may need several sorties.
-    bool one_tour() const { return !legs_dropped_; }
-    std::pair<int, int> ends(int edge) const { return ends_[static_cast<std::size_t>(edge)]; }
-    int edge(int a, int b) const { return edge_of_[static_cast<std::size_t>(a * nodes_ + b)]; }
-    int low_of(int node) const { return low_of_node_[static_cast<std::size_t>(node)]; }
-
-    int x(int round, int edge) const { return round * edge_count() + edge; }
-    int y(int round, int low) const { return rounds_ * edge_count() + round * low_count_ + low; }
-    int z(int round) const { return rounds_ * (edge_count() + low_count_) + round; }
-    int columns() const { return z(rounds_); }
-
-  private:
-    const Instance& instance_;
-    int nodes_, rounds_, low_count_;
-    bool legs_dropped_ = false;
-    std::vector<std::pair<int, int>> ends_;
-    std::vector<int> edge_of_, low_of_node_;
-};
-
-OsiClpSolverInterface build_model(const Layout& layout) {
-    const Instance& instance = layout.instance();
-    const int n = layout.nodes(), rounds = layout.rounds(), lows = layout.low_count();
-    std::vector<int> rows, cols;
-    std::vector<double> values;
-    auto put = [&](int row, int col, double value) {
-        rows.push_back(row);
-        cols.push_back(col);
-        values.push_back(value);
-    };
-    const int assignment_row = rounds * n;
-    const int symmetry_row = assignment_row + lows;
-    const int row_count = symmetry_row + (rounds - 1) * lows;
-    std::vector<double> col_lb(static_cast<std::size_t>(layout.columns()), 0), col_ub(col_lb.size(), 1), cost(col_lb.size(), 0);
-    std::vector<double> row_lb(static_cast<std::size_t>(row_count), 0), row_ub(row_lb.size(), 0);
-    const bool has_high = !instance.high().empty();
-    for (int r = 0; r < rounds; ++r) {
-        for (int e = 0; e < layout.edge_count(); ++e) {
-            const auto [i, j] = layout.ends(e);
-            const int col = layout.x(r, e);
-            put(r * n + i, col, 1);
-            put(r * n + j, col, 1);
-            cost[static_cast<std::size_t>(col)] = instance.km(i, j);
-            if (i == 0) col_ub[static_cast<std::size_t>(col)] = 2;  // out and back to one point
-        }
-        for (int l = 0; l < lows; ++l) {
-            const int col = layout.y(r, l);
-            put(r * n + instance.low()[static_cast<std::size_t>(l)], col, -2);
-            put(assignment_row + l, col, 1);
-            // Rounds are alike, so they are ordered by their smallest low point: a low
-            // point flies in round r > 1 only when a smaller one flies in round r - 1.
-            if (r > 0) put(symmetry_row + (r - 1) * lows + l, col, 1);
-            if (r + 1 < rounds)
-                for (int later = l + 1; later < lows; ++later) put(symmetry_row + r * lows + later, col, -1);
-        }
-        const int z = layout.z(r);
-        put(r * n, z, -2);
-        col_lb[static_cast<std::size_t>(z)] = has_high ? 1 : 0;
-        col_ub[static_cast<std::size_t>(z)] = layout.one_tour() ? 1 : instance.point_count();
-        for (int h : instance.high()) row_lb[static_cast<std::size_t>(r * n + h)] = row_ub[static_cast<std::size_t>(r * n + h)] = 2;
-    }
-    for (int l = 0; l < lows; ++l) row_lb[static_cast<std::size_t>(assignment_row + l)] = row_ub[static_cast<std::size_t>(assignment_row + l)] = 1;
-    for (int row = symmetry_row; row < row_count; ++row) row_lb[static_cast<std::size_t>(row)] = -COIN_DBL_MAX;
-
-    const CoinPackedMatrix matrix(true, rows.data(), cols.data(), values.data(), static_cast<CoinBigIndex>(values.size()));
-    OsiClpSolverInterface lp;
-    lp.messageHandler()->setLogLevel(0);
-    lp.setHintParam(OsiDoReducePrint, true, OsiHintTry);
-    lp.loadProblem(matrix, col_lb.data(), col_ub.data(), cost.data(), row_lb.data(), row_ub.data());
-    for (int col = 0; col < layout.columns(); ++col) lp.setInteger(col);
-    return lp;
-}
+// A leg joins the root LP when its reduced cost is below minus this.
+constexpr double kPricingTolerance = 1e-6;
+// The root LP starts with the legs from each point to this many nearest neighbours.
+constexpr int kNearestLegs = 10;
+// Pricing runs after this many cutting-plane passes, and adds at most this many legs per
+// point of the forest each time.
+constexpr int kPricingPasses = 10;
+constexpr int kJoiningPerPoint = 3;
 
 // What the solver's callbacks share: limits, the stop token, progress samples.
 struct SearchState {
@@ -171,16 +79,21 @@ class SubtourSeparator : public CglCutGenerator {
     CglCutGenerator* clone() const override { return new SubtourSeparator(*this); }
 
     void generateCuts(const OsiSolverInterface& si, OsiCuts& cs, const CglTreeInfo info) override {
-        // The root's cut loop has no node events: stop it from here.
+        // CBC's root cut loop has no node events: stop it from here.
         if (state_->should_stop()) {
             if (state_->model) state_->model->sayEventHappened();
             return;
         }
-        const double* x = si.getColSolution();
-        for (int r = 0; r < layout_->rounds(); ++r) separate_round(r, x, cs);
+        for (Subtour& subtour : separate(si.getColSolution())) cs.insert(subtour_row(*layout_, subtour));
         // At the root the LP value (with every cut so far) bounds the whole problem.
-        if (!info.inTree && si.isProvenOptimal())
-            state_->sample(state_->incumbent_km, si.getObjValue(), false);
+        if (!info.inTree && si.isProvenOptimal()) state_->sample(state_->incumbent_km, si.getObjValue(), false);
+    }
+
+    // The violated constraints of every round.
+    std::vector<Subtour> separate(const double* x) const {
+        std::vector<Subtour> found;
+        for (int r = 0; r < layout_->rounds(); ++r) separate_round(r, x, found);
+        return found;
     }
 
   private:
@@ -190,7 +103,7 @@ class SubtourSeparator : public CglCutGenerator {
         return low < 0 ? 1.0 : x[layout_->y(r, low)];
     }
 
-    void separate_round(int r, const double* x, OsiCuts& cs) const {
+    void separate_round(int r, const double* x, std::vector<Subtour>& found) const {
         const int n = layout_->nodes();
         std::vector<std::pair<int, int>> support;
         UndirectedFlowGraph graph(n);
@@ -213,7 +126,7 @@ class SubtourSeparator : public CglCutGenerator {
             }
             in_set[0] = false;
             if (!any) break;  // components are numbered densely
-            added += add_cut(r, in_set, x, cs) ? 1 : 0;
+            added += add_cut(r, in_set, x, found) ? 1 : 0;
         }
         if (added > 0) return;
         // The support is connected: look for fractional cuts, most-visited points first.
@@ -226,72 +139,23 @@ class SubtourSeparator : public CglCutGenerator {
             if (covered[static_cast<std::size_t>(k)]) continue;
             const UndirectedFlowGraph::Cut cut = graph.min_cut(0, k);
             if (cut.capacity >= 2 * visit(r, k, x) - kViolation) continue;
-            if (add_cut(r, cut.sink_side, x, cs))
+            if (add_cut(r, cut.sink_side, x, found))
                 for (int i = 1; i < n; ++i)
                     if (cut.sink_side[static_cast<std::size_t>(i)]) covered[static_cast<std::size_t>(i)] = true;
             if (++added >= 2 * n) break;
         }
     }
 
-    // Adds the constraint for the set with its most-visited point k, when violated.
-    // Written on the edges inside S (x(E(S)) <= sum_{i in S} y_i - y_k, the same by the
-    // degree rows) when those are fewer than the edges across.
-    bool add_cut(int r, const std::vector<bool>& in_set, const double* x, OsiCuts& cs) const {
-        const int n = layout_->nodes();
-        int k = -1, size = 0;
-        for (int i = 1; i < n; ++i) {
-            if (!in_set[static_cast<std::size_t>(i)]) continue;
-            ++size;
-            if (k < 0 || visit(r, i, x) > visit(r, k, x)) k = i;
-        }
-        if (k < 0) return false;
-        const bool inside = (size - 1) <= 2 * (n - size);
-        std::vector<int> cols;
-        std::vector<double> coefs;
-        double lhs = 0, rhs = 0;
-        for (int e = 0; e < layout_->edge_count(); ++e) {
-            const auto [i, j] = layout_->ends(e);
-            const bool a = in_set[static_cast<std::size_t>(i)], b = in_set[static_cast<std::size_t>(j)];
-            if (inside ? (a && b) : (a != b)) {
-                cols.push_back(layout_->x(r, e));
-                coefs.push_back(1);
-                lhs += x[layout_->x(r, e)];
-            }
-        }
-        OsiRowCut cut;
-        if (inside) {
-            // x(E(S)) - sum_{low i in S, i != k} y_i <= (high points in S) - [k high]
-            for (int i = 1; i < n; ++i) {
-                if (!in_set[static_cast<std::size_t>(i)]) continue;
-                const int low = layout_->low_of(i);
-                if (low < 0) rhs += 1;
-                else if (i != k) {
-                    cols.push_back(layout_->y(r, low));
-                    coefs.push_back(-1);
-                    lhs -= x[layout_->y(r, low)];
-                }
-            }
-            if (layout_->low_of(k) < 0) rhs -= 1;
-            if (lhs <= rhs + kViolation) return false;
-            cut.setLb(-COIN_DBL_MAX);
-            cut.setUb(rhs);
-        } else {
-            // x(delta(S)) - 2 y_k >= 0, or >= 2 for a high point
-            const int low = layout_->low_of(k);
-            if (low >= 0) {
-                cols.push_back(layout_->y(r, low));
-                coefs.push_back(-2);
-                lhs -= 2 * x[layout_->y(r, low)];
-            } else {
-                rhs = 2;
-            }
-            if (lhs >= rhs - kViolation) return false;
-            cut.setLb(rhs);
-            cut.setUb(COIN_DBL_MAX);
-        }
-        cut.setRow(static_cast<int>(cols.size()), cols.data(), coefs.data());
-        cut.setGloballyValid(true);
-        cs.insert(cut);
+    // Keeps the constraint for the set with its most-visited point k, when violated.
+    bool add_cut(int r, const std::vector<bool>& in_set, const double* x, std::vector<Subtour>& found) const {
+        Subtour subtour{r, in_set, -1, false};
+        subtour.in_set[0] = false;
+        for (int i = 1; i < layout_->nodes(); ++i)
+            if (in_set[static_cast<std::size_t>(i)] && (subtour.k < 0 || visit(r, i, x) > visit(r, subtour.k, x)))
+                subtour.k = i;
+        if (subtour.k < 0) return false;
+        if (subtour_row(*layout_, subtour).violated(x) <= kViolation) return false;
+        found.push_back(std::move(subtour));
         return true;
     }
 
@@ -299,7 +163,174 @@ class SubtourSeparator : public CglCutGenerator {
     SearchState* state_;
 };
 
-std::optional<Plan> plan_of(const Layout& layout, const double* solution);
+// Stops CLP between two iterations when the search must stop: one LP of a 200-point
+// forest can take a second.
+class LpStop : public ClpEventHandler {
+  public:
+    explicit LpStop(const SearchState* state) : state_(state) {}
+    ClpEventHandler* clone() const override { return new LpStop(*this); }
+    int event(Event which) override { return which == endOfIteration && state_->should_stop() ? 0 : -1; }
+
+  private:
+    const SearchState* state_;
+};
+
+// The root of the search, solved by us rather than by CBC: CBC's root cut loop stops
+// after a few passes with little progress each, far below the subtour bound (96% of
+// the optimum against 99.5% on a 60-point forest).
+class RootLp {
+  public:
+    RootLp(const Instance& instance, const Plan& incumbent, SearchState& state)
+        : instance_(instance), state_(state), all_legs_(Layout::allowed_legs(instance)) {
+        const int n = instance.node_count();
+        one_tour_ = static_cast<int>(all_legs_.size()) == n * (n - 1) / 2;
+        std::vector<bool> in_core(static_cast<std::size_t>(n * n), false);
+        auto keep = [&](int a, int b) {
+            if (a > b) std::swap(a, b);
+            if (a == b || in_core[static_cast<std::size_t>(a * n + b)] || !instance.leg_ok(instance.km(a, b))) return;
+            in_core[static_cast<std::size_t>(a * n + b)] = true;
+            core_.emplace_back(a, b);
+        };
+        for (const auto& [a, b] : legs_of(incumbent)) keep(a, b);
+        for (int i = 1; i < n; ++i) {
+            keep(0, i);
+            std::vector<std::pair<double, int>> near;
+            for (int j = 1; j < n; ++j)
+                if (j != i) near.emplace_back(instance.km(i, j), j);
+            const std::size_t count = std::min<std::size_t>(kNearestLegs, near.size());
+            std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(count), near.end());
+            for (std::size_t q = 0; q < count; ++q) keep(i, near[q].second);
+        }
+    }
+
+    // Cutting planes and pricing until no subtour constraint is violated and no leg has
+    // a negative reduced cost, or the search must stop. Returns whether it got there.
+    bool solve() {
+        layout_.emplace(instance_, core_, one_tour_);
+        lp_ = build_model(*layout_);
+        LpStop lp_stop(&state_);
+        lp_.getModelPtr()->passInEventHandler(&lp_stop);
+        const SubtourSeparator separator(&*layout_, &state_);
+        lp_.initialSolve();
+        bool complete = false;
+        for (int pass = 1; lp_.isProvenOptimal() && !state_.should_stop(); ++pass) {
+            std::vector<Subtour> found = separator.separate(lp_.getColSolution());
+            for (Subtour& cut : found) {
+                const OsiRowCut row = subtour_row(*layout_, cut);
+                lp_.addRow(row.row(), row.lb(), row.ub());
+                cuts_.push_back(std::move(cut));
+            }
+            // Pricing every few passes keeps a valid bound at hand and the LP close to
+            // the full one; without cuts left it decides whether the LP is the full one.
+            if (found.empty() || pass % kPricingPasses == 0) {
+                if (!found.empty()) lp_.resolve();
+                if (!lp_.isProvenOptimal()) break;
+                const std::vector<std::pair<int, int>> joining = price();
+                if (joining.empty() && found.empty()) {
+                    complete = true;
+                    break;
+                }
+                add_legs(joining);
+            }
+            lp_.resolve();
+        }
+        // The tree's LPs run without it: CBC would take a stopped node LP for a solved one.
+        const ClpEventHandler plain;
+        lp_.getModelPtr()->passInEventHandler(&plain);
+        return complete && lp_.isProvenOptimal() && !state_.should_stop();
+    }
+
+    // The model for the tree: the legs whose reduced cost is within the gap between the
+    // incumbent and the bound (any other leg makes a plan longer than the incumbent), and
+    // the subtour rows the root LP holds tight.
+    OsiClpSolverInterface tree_model(std::unique_ptr<Layout>& layout) {
+        const double gap = state_.incumbent_km - lp_.getObjValue() + kSameKm;
+        const LegPricer pricer(*layout_, cuts_, lp_.getRowPrice());
+        const double* reduced = lp_.getReducedCost();
+        std::vector<std::pair<int, int>> legs;
+        const int n = instance_.node_count();
+        std::vector<bool> flown(static_cast<std::size_t>(n * n), false);
+        for (const auto& [a, b] : legs_of(state_.result->plan)) flown[static_cast<std::size_t>(a * n + b)] = true;
+        for (const auto& [a, b] : all_legs_) {
+            double least = std::numeric_limits<double>::infinity();
+            const int e = layout_->edge(a, b);
+            for (int r = 0; r < layout_->rounds(); ++r)
+                least = std::min(least, e >= 0 ? reduced[layout_->x(r, e)] : pricer.reduced_cost(r, a, b));
+            if (least <= gap || flown[static_cast<std::size_t>(a * n + b)]) legs.emplace_back(a, b);
+        }
+        const double* activity = lp_.getRowActivity();
+        std::vector<Subtour> tight;
+        for (std::size_t c = 0; c < cuts_.size(); ++c) {
+            const int row = layout_->base_rows() + static_cast<int>(c);
+            if (std::abs(lp_.getRowPrice()[row]) > 1e-9 ||
+                std::min(std::abs(activity[row] - lp_.getRowLower()[row]), std::abs(activity[row] - lp_.getRowUpper()[row])) < 1e-6)
+                tight.push_back(cuts_[c]);
+        }
+        layout = std::make_unique<Layout>(instance_, std::move(legs), one_tour_);
+        OsiClpSolverInterface model = build_model(*layout);
+        for (Subtour& cut : tight) {
+            const OsiRowCut row = subtour_row(*layout, cut);
+            model.addRow(row.row(), row.lb(), row.ub());
+        }
+        return model;
+    }
+
+  private:
+    // Samples the Lagrangian bound of the LP (legs out of it could lower it by at most
+    // their negative reduced costs) and returns the legs that should join, most
+    // negative first.
+    std::vector<std::pair<int, int>> price() {
+        const LegPricer pricer(*layout_, cuts_, lp_.getRowPrice());
+        double lagrangian = lp_.getObjValue();
+        std::vector<std::pair<double, std::pair<int, int>>> joining;
+        for (const auto& leg : all_legs_) {
+            if (layout_->edge(leg.first, leg.second) >= 0) continue;
+            double least = 0;
+            for (int r = 0; r < layout_->rounds(); ++r) {
+                const double rc = pricer.reduced_cost(r, leg.first, leg.second);
+                if (rc < 0) lagrangian += rc * layout_->upper(leg.first);
+                least = std::min(least, rc);
+            }
+            if (least < -kPricingTolerance) joining.emplace_back(least, leg);
+        }
+        state_.sample(state_.incumbent_km, lagrangian, true);
+        const std::size_t count = std::min(joining.size(), static_cast<std::size_t>(kJoiningPerPoint * layout_->nodes()));
+        std::partial_sort(joining.begin(), joining.begin() + static_cast<std::ptrdiff_t>(count), joining.end());
+        std::vector<std::pair<int, int>> legs;
+        for (std::size_t q = 0; q < count; ++q) legs.push_back(joining[q].second);
+        return legs;
+    }
+
+    // New columns for legs, with their coefficients in the degree and subtour rows.
+    void add_legs(const std::vector<std::pair<int, int>>& legs) {
+        const int first = layout_->edge_count();
+        layout_->add_legs(legs);
+        const int n = layout_->nodes();
+        for (int e = first; e < layout_->edge_count(); ++e) {
+            const auto [a, b] = layout_->ends(e);
+            for (int r = 0; r < layout_->rounds(); ++r) {
+                CoinPackedVector column;
+                column.insert(r * n + a, 1);
+                column.insert(r * n + b, 1);
+                for (std::size_t c = 0; c < cuts_.size(); ++c) {
+                    const Subtour& cut = cuts_[c];
+                    if (cut.round != r) continue;
+                    const bool in_a = cut.in_set[static_cast<std::size_t>(a)], in_b = cut.in_set[static_cast<std::size_t>(b)];
+                    if (cut.inside ? (in_a && in_b) : (in_a != in_b)) column.insert(layout_->base_rows() + static_cast<int>(c), 1);
+                }
+                lp_.addCol(column, 0, layout_->upper(a), instance_.km(a, b));
+            }
+        }
+    }
+
+    const Instance& instance_;
+    SearchState& state_;
+    std::vector<std::pair<int, int>> all_legs_, core_;
+    bool one_tour_ = true;
+    std::optional<Layout> layout_;
+    OsiClpSolverInterface lp_;
+    std::vector<Subtour> cuts_;  // the LP's rows after the layout's base rows, in order
+};
 
 // Samples progress after every node, stops the search on request or at the deadline,
 // and rejects integer solutions with a subtour: CBC accepts integral LP solutions
@@ -327,118 +358,9 @@ class SearchEvents : public CbcEventHandler {
     SearchState* state_;
 };
 
-// Round index of each plan round in the model: ordered by smallest low point, rounds
-// without low points last (the order the symmetry rows require).
-std::vector<std::size_t> model_round_order(const Layout& layout, const Plan& plan) {
-    std::vector<std::size_t> order(plan.rounds.size());
-    std::vector<int> smallest(plan.rounds.size(), INT_MAX);
-    for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
-        order[r] = r;
-        for (const Sortie& sortie : plan.rounds[r].sorties)
-            for (int node : sortie.stops)
-                if (layout.low_of(node) >= 0) smallest[r] = std::min(smallest[r], layout.low_of(node));
-    }
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return smallest[a] < smallest[b]; });
-    return order;
-}
-
-// The model's columns for a plan, or empty when the plan uses a leg the model lacks.
-// With one tour per round the sorties of a round are flown as one (never longer).
-std::vector<double> columns_of(const Layout& layout, const Plan& plan, double& km) {
-    std::vector<double> values(static_cast<std::size_t>(layout.columns()), 0);
-    km = 0;
-    const std::vector<std::size_t> order = model_round_order(layout, plan);
-    for (int r = 0; r < layout.rounds(); ++r) {
-        std::vector<std::vector<int>> tours;
-        for (const Sortie& sortie : plan.rounds[order[static_cast<std::size_t>(r)]].sorties) {
-            if (tours.empty() || !layout.one_tour()) tours.emplace_back();
-            tours.back().insert(tours.back().end(), sortie.stops.begin(), sortie.stops.end());
-        }
-        for (const auto& tour : tours) {
-            if (tour.empty()) continue;
-            values[static_cast<std::size_t>(layout.z(r))] += 1;
-            int last = 0;
-            for (std::size_t k = 0; k <= tour.size(); ++k) {
-                const int next = k < tour.size() ? tour[k] : 0;
-                const int e = layout.edge(last, next);
-                if (e < 0) return {};
-                values[static_cast<std::size_t>(layout.x(r, e))] += 1;
-                km += layout.instance().km(last, next);
-                if (next != 0 && layout.low_of(next) >= 0) values[static_cast<std::size_t>(layout.y(r, layout.low_of(next)))] = 1;
-                last = next;
-            }
-        }
-    }
-    return values;
-}
-
-// The plan of an integer solution, or nullopt when a round holds a cycle without the
-// base (a subtour the search accepted unchecked, e.g. when stopped mid-separation).
-std::optional<Plan> plan_of(const Layout& layout, const double* solution) {
-    const int n = layout.nodes();
-    Plan plan;
-    for (int r = 0; r < layout.rounds(); ++r) {
-        std::vector<int> left(static_cast<std::size_t>(n * n), 0);
-        int edges = 0;
-        for (int e = 0; e < layout.edge_count(); ++e) {
-            const int times = static_cast<int>(std::lround(solution[layout.x(r, e)]));
-            if (times <= 0) continue;
-            const auto [i, j] = layout.ends(e);
-            left[static_cast<std::size_t>(i * n + j)] = left[static_cast<std::size_t>(j * n + i)] = times;
-            edges += times;
-        }
-        Round& round = plan.rounds.emplace_back();
-        for (int start = 1; start < n; ++start) {
-            while (left[static_cast<std::size_t>(start)] > 0) {  // an unused leg base -> start
-                Sortie sortie;
-                int node = start;
-                --left[static_cast<std::size_t>(start)];
-                --left[static_cast<std::size_t>(start * n)];
-                --edges;
-                while (node != 0) {
-                    sortie.stops.push_back(node);
-                    int next = -1;
-                    for (int j = 0; j < n && next < 0; ++j)
-                        if (left[static_cast<std::size_t>(node * n + j)] > 0) next = j;
-                    if (next < 0) return std::nullopt;
-                    --left[static_cast<std::size_t>(node * n + next)];
-                    --left[static_cast<std::size_t>(next * n + node)];
-                    --edges;
-                    node = next;
-                }
-                round.sorties.push_back(std::move(sortie));
-            }
-        }
-        if (edges != 0) return std::nullopt;
-    }
-    evaluate(layout.instance(), plan);
-    return plan;
-}
-
-}  // namespace
-
-BranchAndCutResult branch_and_cut(const Instance& instance, const Plan& incumbent, const BranchAndCutOptions& options) {
-    if (instance.point_count() > kBranchAndCutMaxPoints)
-        throw InfeasibleInstance("the forest has " + std::to_string(instance.point_count()) +
-                                 " points; the branch-and-cut takes at most " + std::to_string(kBranchAndCutMaxPoints));
-    BranchAndCutResult result;
-    result.plan = incumbent;
-    evaluate(instance, result.plan);
-    if (instance.point_count() == 0) {
-        result.proven_optimal = true;
-        return result;
-    }
-    const Layout layout(instance);
-    SearchState state;
-    state.options = &options;
-    state.result = &result;
-    state.incumbent_km = result.plan.total_km;
-    state.relaxed = instance.uav().max_sortie_km.has_value();
-    if (state.relaxed)
-        result.limitation = "max_sortie_km is not in the formulation: the bound is that of the same forest without it";
-    if (options.time_limit) state.deadline = Clock::now() + *options.time_limit;
-
-    OsiClpSolverInterface lp = build_model(layout);
+// The tree search from the root's model; improves result.plan and state.bound_km.
+void search_tree(const Instance& instance, OsiClpSolverInterface& lp, const Layout& layout, SearchState& state) {
+    BranchAndCutResult& result = *state.result;
     CbcModel model(lp);
     state.model = &model;
     model.setLogLevel(0);
@@ -452,7 +374,8 @@ BranchAndCutResult branch_and_cut(const Instance& instance, const Plan& incumben
     SearchEvents events(&layout, &state);
     model.passInEventHandler(&events);
     model.setUseElapsedTime(true);
-    if (options.time_limit) model.setMaximumSeconds(std::chrono::duration<double>(*options.time_limit).count());
+    if (state.deadline)
+        model.setMaximumSeconds(std::max(0.0, std::chrono::duration<double>(*state.deadline - Clock::now()).count()));
     model.setAllowableGap(1e-7);
     model.setAllowableFractionGap(1e-10);
 
@@ -462,16 +385,51 @@ BranchAndCutResult branch_and_cut(const Instance& instance, const Plan& incumben
     else model.setCutoff(result.plan.total_km + kSameKm);
 
     model.branchAndBound();
+    state.model = nullptr;
 
-    result.stopped = options.stop.stop_requested();
     if (!state.relaxed && model.bestSolution() != nullptr)
         if (auto found = plan_of(layout, model.bestSolution()); found && check_feasible(instance, *found).empty() &&
                                                                 found->total_km < result.plan.total_km - 1e-9)
             result.plan = std::move(*found);
-    // A finished search has closed every node: its best objective is the bound.
+    // A finished search has closed every node: its best objective is the bound. A search
+    // stopped early keeps the bound of its open nodes.
     const bool finished = model.isProvenOptimal() && model.bestSolution() != nullptr;
-    const double bound = std::max(finished ? model.getObjValue() : model.getBestPossibleObjValue(), state.bound_km);
-    result.lower_bound_km = std::min(bound, result.plan.total_km);
+    state.bound_km = std::max(state.bound_km, finished ? model.getObjValue() : model.getBestPossibleObjValue());
+}
+
+}  // namespace
+
+BranchAndCutResult branch_and_cut(const Instance& instance, const Plan& incumbent, const BranchAndCutOptions& options) {
+    if (instance.needs_fleet_planner())
+        throw InfeasibleInstance("the branch-and-cut plans one UAV from one base without a round window; "
+                                 "this forest needs the fleet planner");
+    if (instance.point_count() > kBranchAndCutMaxPoints)
+        throw InfeasibleInstance("the forest has " + std::to_string(instance.point_count()) +
+                                 " points; the branch-and-cut takes at most " + std::to_string(kBranchAndCutMaxPoints));
+    BranchAndCutResult result;
+    result.plan = incumbent;
+    evaluate(instance, result.plan);
+    if (instance.point_count() == 0) {
+        result.proven_optimal = true;
+        return result;
+    }
+    SearchState state;
+    state.options = &options;
+    state.result = &result;
+    state.incumbent_km = result.plan.total_km;
+    state.relaxed = instance.uav().max_sortie_km.has_value();
+    if (state.relaxed)
+        result.limitation = "max_sortie_km is not in the formulation: the bound is that of the same forest without it";
+    if (options.time_limit) state.deadline = Clock::now() + *options.time_limit;
+
+    RootLp root(instance, result.plan, state);
+    if (root.solve() && state.bound_km < result.plan.total_km - kSameKm) {
+        std::unique_ptr<Layout> layout;
+        OsiClpSolverInterface lp = root.tree_model(layout);
+        search_tree(instance, lp, *layout, state);
+    }
+    result.stopped = options.stop.stop_requested();
+    result.lower_bound_km = std::min(state.bound_km, result.plan.total_km);
     result.proven_optimal = result.plan.total_km - result.lower_bound_km <= kSameKm;
     state.incumbent_km = result.plan.total_km;
     state.sample(result.plan.total_km, result.lower_bound_km, true);

@@ -6,6 +6,10 @@
 // y[r,i] = 1 when low point i is flown in round r (high points: every round), degree
 // x[r](delta(i)) = 2 y[r,i], and subtour elimination x[r](delta(S)) >= 2 y[r,k] for
 // every k in a set S without the base, separated on the LP solution by minimum cuts.
+// The rounds are alike, so low point l (from 0) may only fly in the first l + 1 rounds.
+// The root LP is solved here (cutting planes to the end, legs priced in from the
+// nearest-neighbour legs; solver/branch_and_cut_lp.h), then CBC searches the tree on the
+// legs whose reduced cost fits in the gap.
 // Legs beyond max_leg_km are left out; max_sortie_km is not expressed: with it, the
 // bound is the bound of the problem without that limit (still a valid lower bound).
 
@@ -43,7 +47,8 @@ struct BranchAndCutResult {
 };
 
 // Starts from `incumbent` (a feasible plan, e.g. the memetic one). Throws
-// InfeasibleInstance above kBranchAndCutMaxPoints.
+// InfeasibleInstance above kBranchAndCutMaxPoints and for a forest that needs the fleet
+// planner (several bases or UAVs, round windows).
 BranchAndCutResult branch_and_cut(const Instance& instance, const Plan& incumbent,
                                   const BranchAndCutOptions& options);
 
