@@ -29,8 +29,9 @@ constexpr const char* kUsage =
     "                     [--algorithms ga,msga-mutation,msga-crossover,msga,memetic]\n"
     "                     [--best-known FILE] [--json OUT] [--time-limit SECONDS]\n"
     "                     [--convergence-svg FILE] [--certify-time-limit SECONDS (default 60, 0: no proof)]\n"
-    "Before the runs a branch-and-cut bounds each forest once (a line with the bound);\n"
-    "a proven optimum is every run's target: a search that reaches it stops there.\n"
+    "Before the runs a branch-and-cut bounds each forest once (a line with the bound),\n"
+    "unless best_known.json holds its proven optimum; a proven optimum is every run's\n"
+    "target: a search that reaches it stops there.\n"
     "A directory stands for its *.json forests (best_known.json excluded). Every algorithm\n"
     "gets the same population and generations: the paper's protocol (Sec. 4) by default.\n"
     "Without --best-known, best_known.json is looked up beside each forest and one level up.\n"
@@ -40,6 +41,7 @@ constexpr const char* kUsage =
 
 constexpr const char* kDefaultAlgorithms = "ga,msga-mutation,msga-crossover,msga,memetic";
 constexpr const char* kBestKnownFile = "best_known.json";
+constexpr double kBestKnownPrecisionKm = 1e-6;
 
 struct BenchOptions {
     std::vector<fs::path> forests;
@@ -57,7 +59,11 @@ struct BenchOptions {
 using Row = BenchRow;
 using ForestRuns = BenchForest;
 
-using BestKnown = std::map<std::string, double>;
+struct BestKnownEntry {
+    double km = 0;
+    bool proven_optimal = false;
+};
+using BestKnown = std::map<std::string, BestKnownEntry>;
 
 std::string read_text(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -75,7 +81,8 @@ BestKnown parse_best_known(const fs::path& path) {
     BestKnown best;
     for (const auto& [name, entry] : doc.items())
         if (entry.is_object() && entry.contains("total_km") && entry["total_km"].is_number())
-            best[name] = entry["total_km"].get<double>();
+            best[name] = {entry["total_km"].get<double>(),
+                          entry.contains("proven_optimal") && entry["proven_optimal"] == true};
     return best;
 }
 
@@ -147,7 +154,7 @@ class BestKnownLookup {
         if (file) given_ = parse_best_known(*file);
     }
 
-    std::optional<double> find(const fs::path& forest_file, const std::string& name) {
+    std::optional<BestKnownEntry> find(const fs::path& forest_file, const std::string& name) {
         const std::string stem = forest_file.stem().string();
         if (given_) return find_in(*given_, name, stem);
         const fs::path dir = forest_file.has_parent_path() ? forest_file.parent_path() : fs::path(".");
@@ -158,7 +165,7 @@ class BestKnownLookup {
     }
 
   private:
-    static std::optional<double> find_in(const BestKnown& best, const std::string& name, const std::string& stem) {
+    static std::optional<BestKnownEntry> find_in(const BestKnown& best, const std::string& name, const std::string& stem) {
         for (const std::string& key : {name, stem})
             if (auto it = best.find(key); it != best.end()) return it->second;
         return std::nullopt;
@@ -302,7 +309,10 @@ int run_bench_command(const std::vector<std::string>& argv, std::ostream& out, s
                 return 2;
             }
             runs.name = runs.forest.name.empty() ? path.stem().string() : runs.forest.name;
-            runs.best_known_km = best_known.find(path, runs.name);
+            if (const auto best = best_known.find(path, runs.name)) {
+                runs.best_known_km = best->km;
+                runs.best_known_proven = best->proven_optimal;
+            }
             forests.push_back(std::move(runs));
         }
     } catch (const UsageError& e) {
@@ -314,10 +324,14 @@ int run_bench_command(const std::vector<std::string>& argv, std::ostream& out, s
     for (ForestRuns& forest : forests) {
         const solver::Instance instance(forest.forest);
         const Clock::time_point proof_started = Clock::now();
-        forest.bound = prove_bound(instance, options);
+        // A proven optimum on file is the bound: proving it again would cost more than the runs.
+        if (forest.best_known_proven) forest.bound = solver::Certificate{forest.best_known_km, 0.0, true, ""};
+        else forest.bound = prove_bound(instance, options);
         const double proof_s = std::chrono::duration<double>(Clock::now() - proof_started).count();
         std::optional<double> target;
-        if (forest.bound && forest.bound->proven_optimal) target = forest.bound->lower_bound_km;
+        if (forest.bound && forest.bound->proven_optimal && forest.bound->lower_bound_km)
+            // best_known.json keeps 6 decimals: a plan within them has reached the optimum.
+            target = *forest.bound->lower_bound_km + kBestKnownPrecisionKm;
         for (solver::Algorithm algorithm : options.algorithms) {
             try {
                 forest.rows.push_back(run_algorithm(instance, options, algorithm, target));

@@ -253,7 +253,9 @@ void print_bound(std::ostream& out, const BenchForest& forest, double seconds) {
     const double bound = *forest.bound->lower_bound_km;
     out << forest.name << ": lower bound " << fixed(bound, 3) << " km ("
         << (forest.bound->proven_optimal ? "proven optimum" : "gap " + fixed(*forest.bound->gap_pct, 2) + " %")
-        << ", branch-and-cut " << fixed(seconds, 1) << " s); gap to it, mean/best %:";
+        << (forest.best_known_proven ? std::string(", from best_known.json")
+                                     : ", branch-and-cut " + fixed(seconds, 1) + " s")
+        << "); gap to it, mean/best %:";
     for (const BenchRow& row : forest.rows)
         if (!row.refused && bound > 0)
             out << " " << solver::to_string(row.algorithm) << " " << fixed(gap_pct(row.summary.mean, bound), 2) << "/"

@@ -35,12 +35,15 @@ struct BenchForest {
     std::string name;
     solver::Forest forest;
     std::optional<double> best_known_km;
-    std::optional<solver::Certificate> bound;  // the branch-and-cut's, before the runs
+    bool best_known_proven = false;  // best_known.json marks it proven_optimal
+    // The branch-and-cut's, before the runs; a proven best known km instead when there is one.
+    std::optional<solver::Certificate> bound;
     std::vector<BenchRow> rows;
 };
 
-// One line: the branch-and-cut's bound (found in `seconds`), and each algorithm's mean
-// and best gap to it. Nothing when the forest has no bound.
+// One line: the branch-and-cut's bound (found in `seconds`) or the proven optimum of
+// best_known.json, and each algorithm's mean and best gap to it. Nothing when the forest
+// has no bound.
 void print_bound(std::ostream& out, const BenchForest& forest, double seconds);
 
 // The paper's Table 7 significance level.

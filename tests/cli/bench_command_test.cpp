@@ -71,6 +71,33 @@ TEST(BenchCommand, TablesGapsAndJsonRows) {
         EXPECT_TRUE(rows[0].contains(key)) << key;
 }
 
+// A proven optimum in best_known.json is the bound line and every run's target: no
+// branch-and-cut runs for that forest.
+TEST(BenchCommand, AProvenBestKnownReplacesTheProof) {
+    TempDir dir;
+    write(dir.file("tiny.json"), kForest);
+    const Outcome proved = bench({dir.file("tiny.json"), "--runs", "1", "--generations", "5", "--algorithms", "memetic"});
+    ASSERT_EQ(proved.status, 0) << proved.err;
+    const std::string marker = "tiny: lower bound ";
+    const std::size_t at = proved.out.find(marker);
+    ASSERT_NE(at, std::string::npos) << proved.out;
+    EXPECT_NE(proved.out.find("(proven optimum, branch-and-cut"), std::string::npos) << proved.out;
+    const double optimum = std::stod(proved.out.substr(at + marker.size()));
+
+    std::ostringstream best_known;
+    best_known.precision(9);
+    best_known << R"({"tiny": {"total_km": )" << optimum << R"(, "proven_optimal": true}})";
+    write(dir.file("best_known.json"), best_known.str());
+    const Outcome stored = bench({dir.file("tiny.json"), "--runs", "3", "--generations", "200", "--algorithms",
+                                  "memetic", "--json", dir.file("rows.json")});
+    ASSERT_EQ(stored.status, 0) << stored.err;
+    EXPECT_NE(stored.out.find("(proven optimum, from best_known.json)"), std::string::npos) << stored.out;
+    std::ifstream in(dir.file("rows.json"));
+    const nlohmann::json rows = nlohmann::json::parse(in);
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_NEAR(rows[0]["best_km"].get<double>(), optimum, 1e-3);
+}
+
 TEST(BenchCommand, UnknownBestKnownGivesNullGaps) {
     TempDir dir;
     write(dir.file("tiny.json"), kForest);
