@@ -47,8 +47,17 @@ TEST(BranchAndCut, AgreesWithTheDynamicProgrammingOnEveryCase1Forest) {
     }
 }
 
-TEST(BranchAndCut, ReachesTheStoredOptimumOfACase2Forest) {
-    // The other case2 forests are in bench/certify.sh; one keeps the suite fast.
+TEST(BranchAndCut, ReachesTheStoredOptimaOfTheCase2Forests) {
+    for (const char* name : {"case2-s02", "case2-s03", "case2-s04", "case2-s05"}) {
+        const Instance instance(bench_forest(name));
+        const BranchAndCutResult proof = branch_and_cut(instance, quick_plan(instance), {});
+        EXPECT_TRUE(proof.proven_optimal) << name;
+        EXPECT_NEAR(proof.plan.total_km, best_known_km(name), 1e-5) << name;
+        EXPECT_TRUE(check_feasible(instance, proof.plan).empty()) << name;
+    }
+}
+
+TEST(BranchAndCut, ExactProvesACase2ForestThroughSolve) {
     const Instance instance(bench_forest("case2-s01"));
     SolveOptions options;
     options.algorithm = Algorithm::exact;
@@ -64,7 +73,7 @@ TEST(BranchAndCut, ReachesTheStoredOptimumOfACase2Forest) {
 // Random small forests (some with limits that split rounds into sorties): the bound
 // never exceeds the DP optimum, and equals it when the search says proven.
 TEST(BranchAndCut, BoundIsNeverAboveAValidPlan) {
-    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    for (std::uint64_t seed = 1; seed <= 30; ++seed) {
         RandomForestSpec spec;
         spec.high = static_cast<int>(seed % 4);
         spec.low = 5 + static_cast<int>(seed % 5);
@@ -96,6 +105,36 @@ TEST(BranchAndCut, BoundIsNeverAboveAValidPlan) {
             EXPECT_FALSE(proof.limitation.empty()) << where;
         } else {
             EXPECT_TRUE(proof.proven_optimal) << where;
+        }
+    }
+}
+
+// Forests above the nearest-neighbour legs the root LP starts from: the bound comes
+// from priced legs, and started from a poor plan it stays below a well searched one.
+TEST(BranchAndCut, BoundWithPricedLegsIsNeverAboveAGoodPlan) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        RandomForestSpec spec;
+        spec.high = 2 + static_cast<int>(seed);
+        spec.low = 26;
+        spec.rounds = 2 + static_cast<int>(seed % 2);
+        const Instance instance(random_forest(spec, seed));
+        SolveOptions poor;
+        poor.seed = seed;
+        poor.generations = 1;
+        poor.population = 2;
+        const Plan start = run_memetic(instance, poor).plan;
+        SolveOptions thorough;
+        thorough.seed = seed + 100;
+        const double good_km = run_memetic(instance, thorough).plan.total_km;
+        BranchAndCutOptions options;
+        options.time_limit = std::chrono::milliseconds(3000);
+        const BranchAndCutResult proof = branch_and_cut(instance, start, options);
+        const std::string where = "seed " + std::to_string(seed);
+        EXPECT_LE(proof.lower_bound_km, good_km + 1e-6) << where;
+        EXPECT_GT(proof.lower_bound_km, 0.9 * good_km) << where;
+        EXPECT_TRUE(check_feasible(instance, proof.plan).empty()) << where;
+        if (proof.proven_optimal) {
+            EXPECT_LE(proof.plan.total_km, good_km + 1e-6) << where;
         }
     }
 }
@@ -156,6 +195,24 @@ TEST(BranchAndCut, RefusesForestsAboveItsSize) {
     spec.low = kBranchAndCutMaxPoints - 9;
     const Instance instance(random_forest(spec, 1));
     EXPECT_THROW(branch_and_cut(instance, Plan{}, {}), InfeasibleInstance);
+}
+
+// The formulation has one UAV from one base: a fleet forest is refused with the reason,
+// not bounded as if it were a single-UAV one.
+TEST(BranchAndCut, RefusesForestsThatNeedTheFleetPlanner) {
+    RandomForestSpec spec;
+    spec.high = 2;
+    spec.low = 5;
+    Forest forest = random_forest(spec, 3);
+    forest.bases.front().uavs = 2;
+    const Instance instance(forest);
+    ASSERT_TRUE(instance.needs_fleet_planner());
+    try {
+        branch_and_cut(instance, quick_plan(Instance(random_forest(spec, 3))), {});
+        ADD_FAILURE() << "a fleet forest was accepted";
+    } catch (const InfeasibleInstance& e) {
+        EXPECT_NE(std::string(e.what()).find("fleet planner"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace
