@@ -17,8 +17,8 @@ namespace {
 
 std::string forest_path(db::ForestId id) { return "/v1/forests/" + std::to_string(db::raw(id)); }
 
-db::BaseId base_id(const httplib::Request& request) { return db::BaseId{path_id(request, 2, "base")}; }
-db::ZoneId zone_id(const httplib::Request& request) { return db::ZoneId{path_id(request, 2, "no-fly zone")}; }
+db::BaseId base_id(const Request& request) { return db::BaseId{path_id(request, 2, "base")}; }
+db::ZoneId zone_id(const Request& request) { return db::ZoneId{path_id(request, 2, "no-fly zone")}; }
 
 // The forest after a change, and where the changed base or zone sits in its document
 // ("/bases/2", "/no_fly/0"; also "/base" for a single base named "base"). An error
@@ -93,7 +93,7 @@ void apply(solver::Zone& zone, const api::ZonePatch& patch) {
 
 }  // namespace
 
-void list_bases(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void list_bases(RouteContext& context, const Request& request, Response& response) {
     db::ForestStore store(context.connections.get());
     const auto settings = store.get_settings(forest_id(request));
     nlohmann::json items = nlohmann::json::array();
@@ -101,7 +101,7 @@ void list_bases(RouteContext& context, const httplib::Request& request, httplib:
     send_json(response, 200, {{"items", std::move(items)}});
 }
 
-void create_base(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void create_base(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json"});
     const auto id = forest_id(request);
     db::ForestStore store(context.connections.get());
@@ -121,14 +121,14 @@ void create_base(RouteContext& context, const httplib::Request& request, httplib
     send_json(response, 201, base_document(store.get_base(id, created), frame));
 }
 
-void get_base(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void get_base(RouteContext& context, const Request& request, Response& response) {
     db::ForestStore store(context.connections.get());
     const auto id = forest_id(request);
     const auto frame = api::frame_of(store.get_settings(id).forest);
     send_json(response, 200, base_document(store.get_base(id, base_id(request)), frame));
 }
 
-void patch_base(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void patch_base(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto id = forest_id(request);
     const auto bid = base_id(request);
@@ -153,7 +153,7 @@ void patch_base(RouteContext& context, const httplib::Request& request, httplib:
     send_json(response, 200, base_document(store.get_base(id, bid), frame));
 }
 
-void delete_base(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void delete_base(RouteContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
     const auto bid = base_id(request);
     db::ForestStore store(context.connections.get());
@@ -170,7 +170,7 @@ void delete_base(RouteContext& context, const httplib::Request& request, httplib
     response.status = 204;
 }
 
-void list_zones(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void list_zones(RouteContext& context, const Request& request, Response& response) {
     db::ForestStore store(context.connections.get());
     const auto settings = store.get_settings(forest_id(request));
     nlohmann::json items = nlohmann::json::array();
@@ -180,7 +180,7 @@ void list_zones(RouteContext& context, const httplib::Request& request, httplib:
     send_json(response, 200, {{"items", std::move(items)}});
 }
 
-void create_zone(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void create_zone(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json"});
     const auto id = forest_id(request);
     db::ForestStore store(context.connections.get());
@@ -201,14 +201,14 @@ void create_zone(RouteContext& context, const httplib::Request& request, httplib
     send_json(response, 201, zone_document(store.get_zone(id, created), frame));
 }
 
-void get_zone(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void get_zone(RouteContext& context, const Request& request, Response& response) {
     db::ForestStore store(context.connections.get());
     const auto id = forest_id(request);
     const auto frame = api::frame_of(store.get_settings(id).forest);
     send_json(response, 200, zone_document(store.get_zone(id, zone_id(request)), frame));
 }
 
-void patch_zone(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void patch_zone(RouteContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto id = forest_id(request);
     const auto zid = zone_id(request);
@@ -232,7 +232,7 @@ void patch_zone(RouteContext& context, const httplib::Request& request, httplib:
     send_json(response, 200, zone_document(store.get_zone(id, zid), frame));
 }
 
-void delete_zone(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
+void delete_zone(RouteContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
     const auto zid = zone_id(request);
     db::ForestStore store(context.connections.get());

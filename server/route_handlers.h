@@ -20,16 +20,16 @@ void delete_point(RouteContext&, const Request&, Response&);
 void forest_geojson(RouteContext&, const Request&, Response&);
 
 // fleet_routes.cpp
-void list_bases(RouteContext&, const httplib::Request&, httplib::Response&);
-void create_base(RouteContext&, const httplib::Request&, httplib::Response&);
-void get_base(RouteContext&, const httplib::Request&, httplib::Response&);
-void patch_base(RouteContext&, const httplib::Request&, httplib::Response&);
-void delete_base(RouteContext&, const httplib::Request&, httplib::Response&);
-void list_zones(RouteContext&, const httplib::Request&, httplib::Response&);
-void create_zone(RouteContext&, const httplib::Request&, httplib::Response&);
-void get_zone(RouteContext&, const httplib::Request&, httplib::Response&);
-void patch_zone(RouteContext&, const httplib::Request&, httplib::Response&);
-void delete_zone(RouteContext&, const httplib::Request&, httplib::Response&);
+void list_bases(RouteContext&, const Request&, Response&);
+void create_base(RouteContext&, const Request&, Response&);
+void get_base(RouteContext&, const Request&, Response&);
+void patch_base(RouteContext&, const Request&, Response&);
+void delete_base(RouteContext&, const Request&, Response&);
+void list_zones(RouteContext&, const Request&, Response&);
+void create_zone(RouteContext&, const Request&, Response&);
+void get_zone(RouteContext&, const Request&, Response&);
+void patch_zone(RouteContext&, const Request&, Response&);
+void delete_zone(RouteContext&, const Request&, Response&);
 
 // plan_routes.cpp
 void create_plan(RouteContext&, const Request&, Response&);
