@@ -25,15 +25,15 @@ Statement& bind_base(Statement& statement, int first, const solver::Base& base) 
 
 }  // namespace
 
-BaseId ForestStore::insert_base(ForestId forest, const solver::Base& base, const std::string& pointer) {
+BaseId ForestStore::insert_base(ForestId forest, const solver::Base& base, std::optional<std::size_t> index) {
     Statement insert(connection_, "INSERT INTO bases (forest_id, name, x, y, uavs) VALUES (?, ?, ?, ?, ?)");
     insert.bind(1, raw(forest));
     bind_base(insert, 2, base);
     try {
         insert.run();
     } catch (const Conflict&) {
-        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a base named '" + base.name + "'",
-                       pointer);
+        throw DuplicateName("forest " + std::to_string(raw(forest)) + " already has a base named '" + base.name + "'",
+                            DuplicateName::Kind::base, base.name, index);
     }
     return BaseId{connection_.last_insert_rowid()};
 }
@@ -46,15 +46,15 @@ void ForestStore::insert_corners(ZoneId zone, const std::vector<solver::Coord>& 
     }
 }
 
-ZoneId ForestStore::insert_zone(ForestId forest, const solver::Zone& zone, const std::string& pointer) {
+ZoneId ForestStore::insert_zone(ForestId forest, const solver::Zone& zone, std::optional<std::size_t> index) {
     Statement insert(connection_, "INSERT INTO zones (forest_id, name) VALUES (?, ?)");
     insert.bind(1, raw(forest)).bind(2, zone.name);
     try {
         insert.run();
     } catch (const Conflict&) {
-        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a no-fly zone named '" + zone.name +
-                           "'",
-                       pointer);
+        throw DuplicateName(
+            "forest " + std::to_string(raw(forest)) + " already has a no-fly zone named '" + zone.name + "'",
+            DuplicateName::Kind::zone, zone.name, index);
     }
     const ZoneId id{connection_.last_insert_rowid()};
     insert_corners(id, zone.ring);
@@ -64,7 +64,7 @@ ZoneId ForestStore::insert_zone(ForestId forest, const solver::Zone& zone, const
 BaseId ForestStore::add_base(ForestId forest, const solver::Base& base) {
     Transaction transaction(connection_);
     touch(forest);
-    const BaseId id = insert_base(forest, base, "/name");
+    const BaseId id = insert_base(forest, base, std::nullopt);
     transaction.commit();
     return id;
 }
@@ -120,7 +120,7 @@ void ForestStore::remove_base(ForestId forest, BaseId base) {
 ZoneId ForestStore::add_zone(ForestId forest, const solver::Zone& zone) {
     Transaction transaction(connection_);
     touch(forest);
-    const ZoneId id = insert_zone(forest, zone, "/name");
+    const ZoneId id = insert_zone(forest, zone, std::nullopt);
     transaction.commit();
     return id;
 }

@@ -58,12 +58,8 @@ ForestId ForestStore::create(const solver::Forest& forest) {
     bind_geo(insert, 9, forest.geo);
     insert.run();
     const auto id = ForestId{connection_.last_insert_rowid()};
-    // A document's single base is "/base", several are "/bases/<i>".
-    const bool single = forest.bases.size() == 1 && forest.bases.front().name == solver::kSingleBaseName;
-    for (std::size_t b = 0; b < forest.bases.size(); ++b)
-        insert_base(id, forest.bases[b], single ? std::string("/base/name") : "/bases/" + std::to_string(b) + "/name");
-    for (std::size_t z = 0; z < forest.no_fly.size(); ++z)
-        insert_zone(id, forest.no_fly[z], "/no_fly/" + std::to_string(z) + "/name");
+    for (std::size_t b = 0; b < forest.bases.size(); ++b) insert_base(id, forest.bases[b], b);
+    for (std::size_t z = 0; z < forest.no_fly.size(); ++z) insert_zone(id, forest.no_fly[z], z);
 
     Statement point_insert(connection_, "INSERT INTO points (forest_id, name, level, x, y) VALUES (?, ?, ?, ?, ?)");
     for (std::size_t i = 0; i < forest.points.size(); ++i) {
@@ -73,7 +69,8 @@ ForestId ForestStore::create(const solver::Forest& forest) {
         try {
             point_insert.run();
         } catch (const Conflict&) {
-            throw DuplicatePointName("duplicate point name '" + forest.points[i].name + "'", forest.points[i].name, i);
+            throw DuplicateName("duplicate point name '" + forest.points[i].name + "'", DuplicateName::Kind::point,
+                                forest.points[i].name, i);
         }
     }
     transaction.commit();
@@ -227,8 +224,8 @@ PointId ForestStore::add_point(ForestId forest, const solver::Point& point) {
     try {
         insert.run();
     } catch (const Conflict&) {
-        throw DuplicatePointName(
-            "forest " + std::to_string(raw(forest)) + " already has a point named '" + point.name + "'", point.name);
+        throw DuplicateName("forest " + std::to_string(raw(forest)) + " already has a point named '" + point.name + "'",
+                            DuplicateName::Kind::point, point.name);
     }
     const auto id = PointId{connection_.last_insert_rowid()};
     transaction.commit();
@@ -268,8 +265,8 @@ void ForestStore::update_point(ForestId forest, PointId point, const solver::Poi
     try {
         update.run();
     } catch (const Conflict&) {
-        throw DuplicatePointName(
-            "forest " + std::to_string(raw(forest)) + " already has a point named '" + value.name + "'", value.name);
+        throw DuplicateName("forest " + std::to_string(raw(forest)) + " already has a point named '" + value.name + "'",
+                            DuplicateName::Kind::point, value.name);
     }
     if (connection_.changes() != 1)
         throw NotFound("point " + std::to_string(raw(point)) + " of forest " + std::to_string(raw(forest)));

@@ -63,24 +63,27 @@ struct ForestSummary {
     std::string updated_at;
 };
 
-// A point name the forest already has. index: the point's position in the forest given
-// to ForestStore::create (unset for a single point's write), so that the caller can
-// name the field it came from.
-class DuplicatePointName : public Conflict {
+// A name the forest already has for a point, base or no-fly zone. index: the item's
+// position in its list of the forest given to ForestStore::create (unset for a write of
+// one item), so that the caller can name the field it came from.
+class DuplicateName : public Conflict {
   public:
-    DuplicatePointName(const std::string& message, std::string name, std::optional<std::size_t> index = {})
-        : Conflict(message), name_(std::move(name)), index_(index) {}
+    enum class Kind { point, base, zone };
+    DuplicateName(const std::string& message, Kind kind, std::string name, std::optional<std::size_t> index = {})
+        : Conflict(message), kind_(kind), name_(std::move(name)), index_(index) {}
+    Kind kind() const noexcept { return kind_; }
     const std::string& name() const noexcept { return name_; }
     const std::optional<std::size_t>& index() const noexcept { return index_; }
 
   private:
+    Kind kind_;
     std::string name_;
     std::optional<std::size_t> index_;
 };
 
 // Reads and writes through one Connection (so one thread). Each write runs in its own
 // Transaction, which nests as a savepoint inside the caller's when there is one.
-// Unknown ids throw NotFound, duplicate point names DuplicatePointName.
+// Unknown ids throw NotFound, duplicate names DuplicateName.
 class ForestStore {
   public:
     explicit ForestStore(Connection& connection) : connection_(connection) {}
@@ -108,8 +111,8 @@ class ForestStore {
     void remove_point(ForestId forest, PointId point);
 
     // Bases and no-fly zones (db/fleet_store.cpp). Whether the forest can still be
-    // planned after a change is the caller's check; these keep names unique (Conflict,
-    // pointer "/name") and a zone's corners in ring order.
+    // planned after a change is the caller's check; these keep names unique
+    // (DuplicateName) and a zone's corners in ring order.
     BaseId add_base(ForestId forest, const solver::Base& base);
     StoredBase get_base(ForestId forest, BaseId base);
     std::vector<StoredBase> list_bases(ForestId forest);
@@ -127,10 +130,10 @@ class ForestStore {
   private:
     void touch(ForestId id);
     void require_forest(ForestId id);
-    // Rows only: no transaction, no touch. `pointer` names the field a duplicate name
-    // is reported at.
-    BaseId insert_base(ForestId forest, const solver::Base& base, const std::string& pointer);
-    ZoneId insert_zone(ForestId forest, const solver::Zone& zone, const std::string& pointer);
+    // Rows only: no transaction, no touch. index: the item's position in a whole
+    // forest being created (DuplicateName::index).
+    BaseId insert_base(ForestId forest, const solver::Base& base, std::optional<std::size_t> index);
+    ZoneId insert_zone(ForestId forest, const solver::Zone& zone, std::optional<std::size_t> index);
     void insert_corners(ZoneId zone, const std::vector<solver::Coord>& ring);
 
     Connection& connection_;

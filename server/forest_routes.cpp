@@ -5,7 +5,6 @@
 #include "db/forest_store.h"
 #include "server/config.h"
 #include "server/documents.h"
-#include "server/http/errors.h"
 #include "server/plan_cache.h"
 #include "server/route_handlers.h"
 #include "server/http/thread_connections.h"
@@ -47,17 +46,6 @@ void check_point_against(const solver::Forest& settings, const solver::Point& po
 }
 
 // The point-count limit, for a forest about to get one point more.
-// Runs a store write; a duplicate point name becomes a 409 naming the request's field:
-// "<points>/<index>/name" for a whole forest (points = "/points/"), "/name" for one point.
-template <typename Write>
-auto name_conflicts_at(const std::string& points, Write write) {
-    try {
-        return write();
-    } catch (const db::DuplicatePointName& e) {
-        throw FieldConflict(e.what(), e.index() ? points + std::to_string(*e.index()) + "/name" : "/name");
-    }
-}
-
 void require_room(db::ForestStore& store, db::ForestId id, const api::InputLimits& limits) {
     const auto count = static_cast<std::size_t>(store.count_points(id));
     if (count + 1 > limits.max_points)
@@ -101,7 +89,7 @@ void create_forest(RouteContext& context, const Request& request, Response& resp
     auto& connection = context.connections.get();
     db::ForestStore store(connection);
     db::Transaction transaction(connection);
-    const db::ForestId id = name_conflicts_at("/points/", [&] { return store.create(forest); });
+    const db::ForestId id = store.create(forest);
     const auto stored = store.get(id);
     transaction.commit();
     response.set_header("Location", forest_path(id));
@@ -168,7 +156,7 @@ void create_point(RouteContext& context, const Request& request, Response& respo
     const solver::Forest settings = store.get_settings(id).forest;
     if (!(settings == before)) check_point_against(settings, point, context.config.input);
     require_room(store, id, context.config.input);
-    const auto pid = name_conflicts_at("", [&] { return store.add_point(id, point); });
+    const auto pid = store.add_point(id, point);
     const auto stored = store.get_point(id, pid);
     transaction.commit();
     response.set_header("Location", forest_path(id) + "/points/" + std::to_string(db::raw(pid)));
@@ -200,7 +188,7 @@ void patch_point(RouteContext& context, const Request& request, Response& respon
     solver::Point current = store.get_point(id, pid).point;
     apply(current, patch);
     if (!(settings == before && current == point)) check_point_against(settings, current, context.config.input);
-    name_conflicts_at("", [&] { store.update_point(id, pid, current); });
+    store.update_point(id, pid, current);
     const auto updated = store.get_point(id, pid);
     transaction.commit();
     send_json(response, 200, point_document(updated, api::frame_of(settings)));

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "api/mission.h"
+#include "db/forest_store.h"
 #include "db/sqlite.h"
 #include "server/http/errors.h"
 #include "server/http/http_support.h"
@@ -45,6 +46,20 @@ const char* title_of(int status) {
 
 MappedError plain(int status, std::string detail) {
     return {api::Problem{status, title_of(status), std::move(detail), {}}, {}};
+}
+
+// Where the duplicate name sits in the request: the item's name in a forest document
+// being created (a duplicate base needs several, so "bases" is right), else the body's
+// own "/name" (one point, base or zone).
+std::string duplicate_field(const db::DuplicateName& duplicate) {
+    if (!duplicate.index()) return "/name";
+    const char* list = "points";
+    switch (duplicate.kind()) {
+    case db::DuplicateName::Kind::point: list = "points"; break;
+    case db::DuplicateName::Kind::base: list = "bases"; break;
+    case db::DuplicateName::Kind::zone: list = "no_fly"; break;
+    }
+    return "/" + std::string(list) + "/" + std::to_string(*duplicate.index()) + "/name";
 }
 
 // The last resort when building a problem failed (out of memory): a fixed 500.
@@ -88,9 +103,9 @@ MappedError map_exception(std::exception_ptr error, bool* internal) {
         return plain(404, std::string(e.what()) + " does not exist");
     } catch (const api::SortieNotFound& e) {
         return plain(404, e.what());
-    } catch (const FieldConflict& e) {
+    } catch (const db::DuplicateName& e) {
         MappedError mapped = plain(409, e.what());
-        mapped.problem.errors.push_back({e.field(), e.what()});
+        mapped.problem.errors.push_back({duplicate_field(e), e.what()});
         return mapped;
     } catch (const db::Conflict& e) {
         return plain(409, e.what());

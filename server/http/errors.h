@@ -16,18 +16,6 @@ class NotFound : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// The request contradicts what is stored (409), because of the request field at the JSON
-// pointer `field`: a point name the forest already has.
-class FieldConflict : public std::runtime_error {
-  public:
-    FieldConflict(const std::string& message, std::string field)
-        : std::runtime_error(message), field_(std::move(field)) {}
-    const std::string& field() const noexcept { return field_; }
-
-  private:
-    std::string field_;
-};
-
 // The path is known but not for this method; allow lists the methods it takes.
 class MethodNotAllowed : public std::runtime_error {
   public:

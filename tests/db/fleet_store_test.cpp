@@ -61,17 +61,19 @@ TEST_F(FleetStoreTest, DuplicateBaseOrZoneNameWritesNothing) {
     forest.bases[1].name = "north";
     try {
         store_.create(forest);
-        FAIL() << "expected Conflict";
-    } catch (const Conflict& conflict) {
-        EXPECT_EQ(conflict.pointer(), "/bases/1/name");
+        FAIL() << "expected DuplicateName";
+    } catch (const DuplicateName& conflict) {
+        EXPECT_EQ(conflict.kind(), DuplicateName::Kind::base);
+        EXPECT_EQ(conflict.index(), std::optional<std::size_t>{1});
     }
     forest = fleet_forest();
     forest.no_fly[1].name = "airfield";
     try {
         store_.create(forest);
-        FAIL() << "expected Conflict";
-    } catch (const Conflict& conflict) {
-        EXPECT_EQ(conflict.pointer(), "/no_fly/1/name");
+        FAIL() << "expected DuplicateName";
+    } catch (const DuplicateName& conflict) {
+        EXPECT_EQ(conflict.kind(), DuplicateName::Kind::zone);
+        EXPECT_EQ(conflict.index(), std::optional<std::size_t>{1});
     }
     for (const char* table : {"forests", "bases", "zones", "zone_corners", "points"})
         EXPECT_EQ(scalar(connection_, std::string("SELECT count(*) FROM ") + table), 0) << table;
@@ -89,9 +91,10 @@ TEST_F(FleetStoreTest, BasesAddUpdateRemove) {
     EXPECT_EQ(store_.get_base(id, east).base, (solver::Base{"east dock", {61, 31}, 1}));
     try {
         store_.update_base(id, east, {"south", {61, 31}, 1});
-        FAIL() << "expected Conflict";
-    } catch (const Conflict& conflict) {
-        EXPECT_EQ(conflict.pointer(), "/name");
+        FAIL() << "expected DuplicateName";
+    } catch (const DuplicateName& conflict) {
+        EXPECT_EQ(conflict.name(), "south");
+        EXPECT_FALSE(conflict.index());
     }
     store_.remove_base(id, east);
     EXPECT_EQ(store_.get(id).forest.bases, fleet_forest().bases);

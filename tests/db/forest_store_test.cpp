@@ -51,8 +51,9 @@ TEST_F(ForestStoreTest, DuplicatePointNameWritesNothing) {
     forest.points.push_back({"L1", solver::Level::low, {7, 8}});
     try {
         store_.create(forest);
-        FAIL() << "expected DuplicatePointName";
-    } catch (const DuplicatePointName& conflict) {
+        FAIL() << "expected DuplicateName";
+    } catch (const DuplicateName& conflict) {
+        EXPECT_EQ(conflict.kind(), DuplicateName::Kind::point);
         EXPECT_EQ(conflict.name(), "L1");
         EXPECT_EQ(conflict.index(), std::optional<std::size_t>{3});
     }
