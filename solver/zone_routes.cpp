@@ -1,5 +1,6 @@
 #include "solver/zone_routes.h"
 
+#include <algorithm>
 #include <limits>
 #include <utility>
 
