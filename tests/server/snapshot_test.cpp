@@ -62,6 +62,16 @@ TEST(Snapshot, LimitsOfTodaysServerDoNotApplyToAStoredSnapshot) {
     EXPECT_EQ(snapshot_request(job).population, 5000);
 }
 
+TEST(Snapshot, KeepsBasesZonesAndTheRoundWindow) {
+    solver::Forest forest = testing::random_forest(testing::RandomForestSpec{}, 4);
+    forest.bases = {{"north", {0, 0}, 2}, {"south", {1, 1}, 1}};
+    forest.uav.speed_kmh = 50;
+    forest.uav.turnaround_min = 10;
+    forest.round_minutes = 600;
+    forest.no_fly = {{"lake", {{500, 500}, {501, 500}, {501, 501}}}};
+    EXPECT_EQ(snapshot_forest(job_for(forest, "{}")), forest);
+}
+
 TEST(Snapshot, APlanWithoutResultIsAConflictNamingItsStatus) {
     const db::Job job = job_for(testing::random_forest(testing::RandomForestSpec{}, 1), "{}");
     try {
