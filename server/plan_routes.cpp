@@ -79,6 +79,16 @@ void require_exact_size(const solver::Forest& forest) {
     solver::require_exact_size(solver::Instance(forest));
 }
 
+// Several UAVs or a round window: only memetic plans a fleet (the other algorithms fly
+// one UAV from one base without a clock), so another is refused now, naming the field.
+void require_fleet_planner(const solver::Forest& forest, solver::Algorithm algorithm) {
+    if (!solver::needs_fleet_planner(forest) || algorithm == solver::Algorithm::memetic) return;
+    throw api::ValidationError(422, "Plan request cannot be solved",
+                               {{"/algorithm", std::string(solver::to_string(algorithm)) +
+                                                   " plans one UAV from one base without a round clock; use memetic "
+                                                   "for fleets"}});
+}
+
 }  // namespace
 
 void create_plan(RouteContext& context, const httplib::Request& request, httplib::Response& response) {
@@ -102,6 +112,7 @@ void create_plan(RouteContext& context, const httplib::Request& request, httplib
         // Refuse now what a worker would refuse later: an unreachable point, or a
         // forest too large for the exact solver.
         api::check_plannable(stored.forest, context.config.input);
+        require_fleet_planner(stored.forest, plan_request.algorithm);
         if (plan_request.algorithm == solver::Algorithm::exact) require_exact_size(stored.forest);
         if (jobs.count_queued() >= context.config.max_queue)
             throw QueueFull("the plan queue is full (" + std::to_string(context.config.max_queue) +

@@ -199,6 +199,13 @@ TEST_F(FleetHttp, PlanKeepsTheForestAsItWasAndPassesTheValidator) {
     EXPECT_EQ(get("/v1/plans/" + std::to_string(plan))["result"], done["result"]);
 }
 
+TEST_F(FleetHttp, SingleUavAlgorithmsAreRefusedForAFleet) {
+    const auto id = create_forest(*client_, kTwoBases);
+    const std::string plans = forest_url(id) + "/plans";
+    EXPECT_EQ(problem_of(client_->Post(plans, R"({"algorithm": "msga"})", "application/json")), "422 /algorithm");
+    EXPECT_EQ(get(plans)["items"].size(), 0u);
+}
+
 TEST_F(FleetHttp, AWindowTheFleetCannotFitFailsThePlanWithTheReason) {
     // Each point fits the 30-minute round alone (20 minutes there and back), both do not,
     // and one UAV flies them.
