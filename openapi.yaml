@@ -606,8 +606,10 @@ paths:
         same forest, options and seed give the same plan, byte for byte, unless a time
         limit cuts the run. With an Idempotency-Key header a retry returns the plan the
         first request made (Idempotent-Replayed: true); the same key with another
-        request is 409. `exact` is refused (422) for forests above its size limit, a
-        full queue is 503 with Retry-After.
+        request is 409. `exact` is refused (422) for forests above its size limit, and
+        every algorithm but `memetic` for a fleet (several UAVs or a round window); a
+        full queue is 503 with Retry-After. A fleet that cannot fit a round into
+        round_minutes makes the plan fail with the reason (which round, by how much).
       parameters:
         - name: Idempotency-Key
           in: header
