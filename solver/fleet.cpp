@@ -8,6 +8,7 @@
 #include <string>
 
 #include "solver/fleet_routes.h"
+#include "solver/plan.h"
 #include "solver/rng.h"
 
 namespace lookout::solver {
@@ -325,36 +326,27 @@ class FleetSearch {
     std::vector<int> pending_;
 };
 
-std::string point_field(const Instance& instance, int node) {
-    (void)instance;
-    return "/points/" + std::to_string(node - 1);
-}
-
 }  // namespace
 
 void check_fleet_fits(const Instance& instance) {
-    const FleetModel model(instance);
+    const UavLimits& uav = instance.uav();
+    const double battery_km = uav.max_sortie_km.value_or(std::numeric_limits<double>::infinity());
     for (int node = 1; node < instance.node_count(); ++node) {
-        double best_km = std::numeric_limits<double>::infinity();
-        int best_base = -1;
+        double shortest_km = std::numeric_limits<double>::infinity();
         for (int b = 0; b < instance.base_count(); ++b) {
             const double leg = instance.km(instance.base_node(b), node);
-            if (!model.leg_ok(leg) || 2 * leg > model.battery_km() + 1e-9) continue;
-            if (2 * leg < best_km) {
-                best_km = 2 * leg;
-                best_base = b;
-            }
+            if (instance.leg_ok(leg) && 2 * leg <= battery_km + 1e-9) shortest_km = std::min(shortest_km, 2 * leg);
         }
-        if (best_base < 0)
-            throw InfeasibleInstance("point " + std::to_string(node) +
-                                         " cannot be flown from any base and back within the UAV limits",
-                                     point_field(instance, node));
-        if (model.has_window() && best_km * model.minutes_per_km() > model.window_min() + 1e-6)
-            throw InfeasibleInstance("point " + std::to_string(node) + " needs a round trip of " +
-                                         describe(best_km * model.minutes_per_km()) +
+        const std::string field = "/points/" + std::to_string(node - 1);
+        if (shortest_km == std::numeric_limits<double>::infinity())
+            throw InfeasibleInstance("the point at " + field + " cannot be flown from any base and back within the UAV limits",
+                                     field);
+        const double minutes = flight_minutes(shortest_km, uav).value_or(0);
+        if (instance.round_minutes() && minutes > *instance.round_minutes() + 1e-6)
+            throw InfeasibleInstance("the point at " + field + " needs a round trip of " + describe(minutes) +
                                          " minutes from its nearest base, beyond round_minutes " +
-                                         describe(model.window_min()) + " (round 1 cannot fit)",
-                                     point_field(instance, node));
+                                         describe(*instance.round_minutes()) + ": round 1 cannot fit",
+                                     field);
     }
 }
 
