@@ -101,8 +101,8 @@ void ForestStore::update_base(ForestId forest, BaseId base, const solver::Base& 
     try {
         update.run();
     } catch (const Conflict&) {
-        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a base named '" + value.name + "'",
-                       "/name");
+        throw DuplicateName("forest " + std::to_string(raw(forest)) + " already has a base named '" + value.name + "'",
+                            DuplicateName::Kind::base, value.name);
     }
     if (connection_.changes() != 1) throw NotFound(base_label(forest, base));
     transaction.commit();
@@ -168,9 +168,9 @@ void ForestStore::update_zone(ForestId forest, ZoneId zone, const solver::Zone& 
     try {
         update.run();
     } catch (const Conflict&) {
-        throw Conflict("forest " + std::to_string(raw(forest)) + " already has a no-fly zone named '" + value.name +
-                           "'",
-                       "/name");
+        throw DuplicateName(
+            "forest " + std::to_string(raw(forest)) + " already has a no-fly zone named '" + value.name + "'",
+            DuplicateName::Kind::zone, value.name);
     }
     if (connection_.changes() != 1) throw NotFound(zone_label(forest, zone));
     Statement(connection_, "DELETE FROM zone_corners WHERE zone_id = ?").bind(1, raw(zone)).run();
