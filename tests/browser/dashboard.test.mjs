@@ -119,6 +119,8 @@ before(async () => {
            '--disable-component-update', '--disable-sync', '--no-first-run'],
     viewport: { width: 1280, height: 800 },
   });
+  // Chromium ends when its last window closes: its first, blank one stays open till after().
+  if (context.pages().length === 0) await context.newPage();
 });
 
 after(async () => {
@@ -144,7 +146,7 @@ function watch(page) {
 }
 
 test('dashboard: create a forest, plan it, see the route and the same total as the API', async () => {
-  const page = context.pages()[0] || await context.newPage();
+  const page = await context.newPage();
   const problems = watch(page);
   await page.goto(`${baseUrl}/`);
   await page.waitForSelector('#health:not(:has-text("connecting"))');
