@@ -97,6 +97,17 @@ function screenOf(page, selector, [x, y]) {
 
 const hashOf = (page) => new URL(page.url()).hash;
 
+// Waits for `selector`; a timeout tells what the page said to the operator meanwhile.
+async function waitShown(page, selector, options) {
+  try {
+    return await page.waitForSelector(selector, options);
+  } catch (error) {
+    const said = await page.evaluate(() => ['#problem:not([hidden])', '#map-hint']
+      .map((s) => document.querySelector(s)).filter(Boolean).map((e) => e.textContent.trim()).join(' | ')).catch(() => '');
+    throw new Error(`${error.message}\nthe page said: ${said}`);
+  }
+}
+
 before(async () => {
   scratch = mkdtempSync(path.join(tmpdir(), 'lookout-browser-'));
   if (!baseUrl) {
@@ -203,7 +214,7 @@ test('dashboard: create a forest, plan it, see the route and the same total as t
   const box = await page.locator('#forest-view svg .frame').boundingBox();
   const at = { x: box.x + box.width * 0.52, y: box.y + box.height * 0.47 };
   await page.mouse.click(at.x, at.y);
-  await page.waitForSelector('#forest-view svg g.point[data-name="Clicked"]');
+  await waitShown(page, '#forest-view svg g.point[data-name="Clicked"]');
   const forest = await apiJson(`/v1/forests/${plan.forest_id}`);
   const clicked = forest.points.find((p) => p.name === 'Clicked');
   assert.ok(clicked && clicked.level === 'low', 'the clicked point is stored as a low point');
@@ -316,7 +327,7 @@ test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline,
     const at = await screenOf(page, map, corner);
     await page.mouse.click(at.x, at.y);
   }
-  await page.waitForSelector('#zone-list li[data-name="burn"]');
+  await waitShown(page, '#zone-list li[data-name="burn"]');
   await page.waitForSelector(`${map} .fleet-zones polygon[data-name="burn"]`);
   const zoned = await apiJson(`/v1/forests/${forest.id}`);
   const zone = (zoned.no_fly || []).find((z) => z.name === 'burn');
@@ -353,7 +364,7 @@ test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline,
   await page.fill('#base-uavs', '2');
   const east = await screenOf(page, map, [9, 0.5]);
   await page.mouse.click(east.x, east.y);
-  await page.waitForSelector('#base-list li[data-name="east"]');
+  await waitShown(page, '#base-list li[data-name="east"]');
   let bases = (await apiJson(`/v1/forests/${forest.id}`)).bases || [];
   const stored = bases.find((b) => b.name === 'east');
   assert.ok(stored && stored.uavs === 2, `the server stored base east with 2 UAVs: ${JSON.stringify(bases)}`);
