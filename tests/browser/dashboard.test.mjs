@@ -298,7 +298,7 @@ test('dashboard: every plan and forest view has an address that opens it again',
   await page.close();
 });
 
-test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline, add bases by clicking', async () => {
+test('dashboard: draw a no-fly zone, see the UAV flights and timeline, set the round window, add bases by clicking', async () => {
   // Points around an empty middle, where the zone goes.
   const forest = await apiPost('/v1/forests', {
     name: 'fleet-by-hand', crs: 'planar', rounds: 1, base: { x: 0, y: 0 }, uav: { speed_kmh: 60 },
@@ -337,16 +337,8 @@ test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline,
     assert.ok(Math.hypot(x - corners[i][0], y - corners[i][1]) < 0.1, `corner ${i + 1} at ${x}, ${y}`);
   });
 
-  // The round window, typed in the fleet card.
-  await page.fill('#round-minutes', '90');
-  await page.fill('#turnaround-min', '5');
-  await page.click('#window-save');
-  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('Saved the round window'));
-  const windowed = await apiJson(`/v1/forests/${forest.id}`);
-  assert.equal(windowed.round_minutes, 90);
-  assert.equal(windowed.uav.turnaround_min, 5);
-
-  // A plan of the zoned forest: its flights in the UAV's colour and the round's timeline.
+  // A plan of the zoned forest (one UAV, no window yet: exact may plan it): its flights in
+  // the UAV's colour and the round's timeline.
   await page.selectOption('#algorithm', 'exact');
   await page.click('#plan-button');
   await page.waitForSelector('#result-card:not([hidden]) #fleet-result:not([hidden])', { timeout: PLAN_TIMEOUT_MS });
@@ -357,6 +349,15 @@ test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline,
   assert.equal(await page.locator('#fleet-result .timeline li[data-uav="base#1"] .bar').count(), sorties.length);
   await page.screenshot({ path: path.join(screenshots, 'dashboard-fleet-plan.png') });
   await page.click('#tab-forest');
+
+  // The round window, typed in the fleet card.
+  await page.fill('#round-minutes', '90');
+  await page.fill('#turnaround-min', '5');
+  await page.click('#window-save');
+  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('Saved the round window'));
+  const windowed = await apiJson(`/v1/forests/${forest.id}`);
+  assert.equal(windowed.round_minutes, 90);
+  assert.equal(windowed.uav.turnaround_min, 5);
 
   // A base by clicking, with two UAVs; then three, in its row.
   await page.check('input[name=tool][value=base]');
