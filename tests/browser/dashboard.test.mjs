@@ -97,6 +97,17 @@ function screenOf(page, selector, [x, y]) {
 
 const hashOf = (page) => new URL(page.url()).hash;
 
+// Waits for `selector`; a timeout tells what the page said to the operator meanwhile.
+async function waitShown(page, selector, options) {
+  try {
+    return await page.waitForSelector(selector, options);
+  } catch (error) {
+    const said = await page.evaluate(() => ['#problem:not([hidden])', '#map-hint']
+      .map((s) => document.querySelector(s)).filter(Boolean).map((e) => e.textContent.trim()).join(' | ')).catch(() => '');
+    throw new Error(`${error.message}\nthe page said: ${said}`);
+  }
+}
+
 before(async () => {
   scratch = mkdtempSync(path.join(tmpdir(), 'lookout-browser-'));
   if (!baseUrl) {
@@ -119,6 +130,8 @@ before(async () => {
            '--disable-component-update', '--disable-sync', '--no-first-run'],
     viewport: { width: 1280, height: 800 },
   });
+  // Chromium ends when its last window closes: its first, blank one stays open till after().
+  if (context.pages().length === 0) await context.newPage();
 });
 
 after(async () => {
@@ -144,7 +157,7 @@ function watch(page) {
 }
 
 test('dashboard: create a forest, plan it, see the route and the same total as the API', async () => {
-  const page = context.pages()[0] || await context.newPage();
+  const page = await context.newPage();
   const problems = watch(page);
   await page.goto(`${baseUrl}/`);
   await page.waitForSelector('#health:not(:has-text("connecting"))');
@@ -201,7 +214,7 @@ test('dashboard: create a forest, plan it, see the route and the same total as t
   const box = await page.locator('#forest-view svg .frame').boundingBox();
   const at = { x: box.x + box.width * 0.52, y: box.y + box.height * 0.47 };
   await page.mouse.click(at.x, at.y);
-  await page.waitForSelector('#forest-view svg g.point[data-name="Clicked"]');
+  await waitShown(page, '#forest-view svg g.point[data-name="Clicked"]');
   const forest = await apiJson(`/v1/forests/${plan.forest_id}`);
   const clicked = forest.points.find((p) => p.name === 'Clicked');
   assert.ok(clicked && clicked.level === 'low', 'the clicked point is stored as a low point');
@@ -285,7 +298,7 @@ test('dashboard: every plan and forest view has an address that opens it again',
   await page.close();
 });
 
-test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline, add bases by clicking', async () => {
+test('dashboard: draw a no-fly zone, see the UAV flights and timeline, set the round window, add bases by clicking', async () => {
   // Points around an empty middle, where the zone goes.
   const forest = await apiPost('/v1/forests', {
     name: 'fleet-by-hand', crs: 'planar', rounds: 1, base: { x: 0, y: 0 }, uav: { speed_kmh: 60 },
@@ -314,7 +327,7 @@ test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline,
     const at = await screenOf(page, map, corner);
     await page.mouse.click(at.x, at.y);
   }
-  await page.waitForSelector('#zone-list li[data-name="burn"]');
+  await waitShown(page, '#zone-list li[data-name="burn"]');
   await page.waitForSelector(`${map} .fleet-zones polygon[data-name="burn"]`);
   const zoned = await apiJson(`/v1/forests/${forest.id}`);
   const zone = (zoned.no_fly || []).find((z) => z.name === 'burn');
@@ -324,16 +337,8 @@ test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline,
     assert.ok(Math.hypot(x - corners[i][0], y - corners[i][1]) < 0.1, `corner ${i + 1} at ${x}, ${y}`);
   });
 
-  // The round window, typed in the fleet card.
-  await page.fill('#round-minutes', '90');
-  await page.fill('#turnaround-min', '5');
-  await page.click('#window-save');
-  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('Saved the round window'));
-  const windowed = await apiJson(`/v1/forests/${forest.id}`);
-  assert.equal(windowed.round_minutes, 90);
-  assert.equal(windowed.uav.turnaround_min, 5);
-
-  // A plan of the zoned forest: its flights in the UAV's colour and the round's timeline.
+  // A plan of the zoned forest (one UAV, no window yet: exact may plan it): its flights in
+  // the UAV's colour and the round's timeline.
   await page.selectOption('#algorithm', 'exact');
   await page.click('#plan-button');
   await page.waitForSelector('#result-card:not([hidden]) #fleet-result:not([hidden])', { timeout: PLAN_TIMEOUT_MS });
@@ -345,13 +350,22 @@ test('dashboard: draw a no-fly zone, set the round window, see the UAV timeline,
   await page.screenshot({ path: path.join(screenshots, 'dashboard-fleet-plan.png') });
   await page.click('#tab-forest');
 
+  // The round window, typed in the fleet card.
+  await page.fill('#round-minutes', '90');
+  await page.fill('#turnaround-min', '5');
+  await page.click('#window-save');
+  await page.waitForFunction(() => document.querySelector('#map-hint').textContent.includes('Saved the round window'));
+  const windowed = await apiJson(`/v1/forests/${forest.id}`);
+  assert.equal(windowed.round_minutes, 90);
+  assert.equal(windowed.uav.turnaround_min, 5);
+
   // A base by clicking, with two UAVs; then three, in its row.
   await page.check('input[name=tool][value=base]');
   await page.fill('#base-name', 'east');
   await page.fill('#base-uavs', '2');
   const east = await screenOf(page, map, [9, 0.5]);
   await page.mouse.click(east.x, east.y);
-  await page.waitForSelector('#base-list li[data-name="east"]');
+  await waitShown(page, '#base-list li[data-name="east"]');
   let bases = (await apiJson(`/v1/forests/${forest.id}`)).bases || [];
   const stored = bases.find((b) => b.name === 'east');
   assert.ok(stored && stored.uavs === 2, `the server stored base east with 2 UAVs: ${JSON.stringify(bases)}`);
