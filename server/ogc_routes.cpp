@@ -4,7 +4,6 @@
 // offsets and feature ids stay stable while nothing is written.
 #include "server/ogc_routes.h"
 
-#include <limits>
 #include <string>
 
 #include "api/forest_json.h"
@@ -13,6 +12,7 @@
 #include "db/forest_store.h"
 #include "db/job_store.h"
 #include "server/http/thread_connections.h"
+#include "server/jobs/snapshot.h"
 
 namespace lookout::server {
 namespace {
@@ -49,9 +49,6 @@ void each_forest(db::Connection& connection, const auto& visit) {
 
 void each_finished_plan(db::Connection& connection, const auto& visit) {
     db::JobStore jobs(connection);
-    api::InputLimits limits;  // stored snapshots were checked when they were taken
-    limits.max_points = std::numeric_limits<std::size_t>::max();
-    limits.max_rounds = std::numeric_limits<int>::max();
     db::JobFilter filter;
     filter.status = db::JobStatus::succeeded;
     filter.limit = kPage;
@@ -60,8 +57,9 @@ void each_finished_plan(db::Connection& connection, const auto& visit) {
         for (const auto& listed : page.items) {
             const db::Job job = jobs.get(listed.id);
             if (!job.result_json) continue;
-            const solver::Forest forest = api::parse_forest(job.forest_json, limits);
-            visit(job, forest, api::plan_from_json(json::parse(*job.result_json), forest));
+            // The stored km and paths, as the pictures read them: no distance matrix per plan.
+            const StoredPlan stored = stored_plan(job);
+            visit(job, stored.forest, stored.plan);
         }
         filter.cursor = page.next_cursor;
     } while (filter.cursor);
