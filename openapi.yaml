@@ -1235,6 +1235,7 @@ components:
         gap_pct: {type: [number, "null"], description: "100 * (total_km - lower_bound_km) / total_km."}
         proven_optimal: {type: boolean}
         certificate_note: {type: string, description: "Why the bound is not a proof (time limit, max_sortie_km not in the formulation, forest too large)."}
+        convergence_lower_bound: {type: array, items: {type: [number, "null"]}, description: "When a branch-and-cut ran: its lower bound per generation of the convergence history, null where none was known yet."}
         rounds:
           type: array
           items:
@@ -1306,6 +1307,7 @@ components:
         status: {$ref: "#/components/schemas/PlanStatus"}
         generations: {type: integer}
         best_km: {type: array, items: {type: number}}
+        lower_bound_km: {type: array, items: {type: [number, "null"]}, description: "When a branch-and-cut ran (exact, certify): its proven lower bound beside each best_km, null where none was known yet."}
 
     FeatureCollection:
       type: object

@@ -1,6 +1,7 @@
 #include "api/plan_json.h"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -225,6 +226,17 @@ json solve_document(const solver::Forest& forest,
     if (convergence && !result.lower_bound_km_per_generation.empty())
         document["convergence_lower_bound"] = result.lower_bound_km_per_generation;
     return document;
+}
+
+std::vector<double> convergence_lower_bound(const std::string& plan_document) {
+    const json document = json::parse(plan_document, nullptr, false);
+    std::vector<double> bounds;
+    if (!document.is_object() || !document.contains("convergence_lower_bound") ||
+        !document["convergence_lower_bound"].is_array())
+        return bounds;
+    for (const json& bound : document["convergence_lower_bound"])
+        bounds.push_back(bound.is_number() ? bound.get<double>() : std::numeric_limits<double>::quiet_NaN());
+    return bounds;
 }
 
 }  // namespace lookout::api

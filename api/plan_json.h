@@ -66,4 +66,8 @@ nlohmann::json solve_document(const solver::Forest& forest,
                               double seconds,
                               bool convergence);
 
+// The lower bound beside each generation's best km that a stored plan document keeps in
+// "convergence_lower_bound" (NaN where none was known, empty when the document has none).
+std::vector<double> convergence_lower_bound(const std::string& plan_document);
+
 }  // namespace lookout::api

@@ -215,11 +215,15 @@ void plan_convergence(RouteContext& context, const httplib::Request& request, ht
     db::JobStore jobs(context.connections.get());
     const db::Job job = jobs.get(id);
     const auto best_km = jobs.convergence(id);
-    send_json(response, 200,
-              {{"plan_id", db::raw(id)},
-               {"status", db::to_string(job.status)},
-               {"generations", best_km.size()},
-               {"best_km", best_km}});
+    nlohmann::json document = {{"plan_id", db::raw(id)},
+                               {"status", db::to_string(job.status)},
+                               {"generations", best_km.size()},
+                               {"best_km", best_km}};
+    // A branch-and-cut's bound per generation (null where none was known), when it ran.
+    if (job.result_json && !job.result_json->empty())
+        if (const auto bounds = api::convergence_lower_bound(*job.result_json); !bounds.empty())
+            document["lower_bound_km"] = bounds;
+    send_json(response, 200, std::move(document));
 }
 
 }  // namespace lookout::server

@@ -115,7 +115,9 @@ void convergence_svg(RouteContext& context, const httplib::Request& request, htt
     const db::Job job = jobs.get(id);
     const std::string title = "Plan " + std::to_string(db::raw(id)) + " (" + job.algorithm + ", seed " +
                               std::to_string(job.seed) + "): best total km per generation";
-    send_picture(request, response, &job, api::convergence_svg(jobs.convergence(id), title));
+    const std::vector<double> bounds =
+        job.result_json ? api::convergence_lower_bound(*job.result_json) : std::vector<double>{};
+    send_picture(request, response, &job, api::convergence_svg(jobs.convergence(id), title, bounds));
 }
 
 void map_svg(RouteContext& context, const httplib::Request& request, httplib::Response& response) {

@@ -1,5 +1,8 @@
 #include "server/jobs/run_job.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "api/plan_json.h"
 #include "server/jobs/snapshot.h"
 #include "solver/exact.h"
@@ -35,6 +38,11 @@ db::JobOutcome run_job(const db::Job& job,
     if (!result.plan.rounds.empty()) {
         nlohmann::json document = api::plan_to_json(forest, result.plan);
         if (result.stopped) document["partial"] = true;
+        // The branch-and-cut's bound beside best_km_per_generation (null where none was
+        // known yet): GET /v1/plans/{id}/convergence and convergence.svg show both.
+        if (std::any_of(result.lower_bound_km_per_generation.begin(), result.lower_bound_km_per_generation.end(),
+                        [](double bound) { return std::isfinite(bound); }))
+            document["convergence_lower_bound"] = result.lower_bound_km_per_generation;
         outcome.result_json = document.dump();
         outcome.progress.best_km = result.plan.total_km;
     }

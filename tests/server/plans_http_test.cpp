@@ -130,6 +130,16 @@ TEST_F(PlansHttp, CertifyAddsTheBoundToThePlan) {
     EXPECT_LE(result["lower_bound_km"].get<double>(), result["total_km"].get<double>() + 1e-9);
     EXPECT_TRUE(result["proven_optimal"].get<bool>()) << result.dump();
     EXPECT_NEAR(result["gap_pct"].get<double>(), 0.0, 1e-6);
+    // The convergence document and chart show the bound beside the best km.
+    const std::string url = plan_url(plan["id"].get<std::int64_t>());
+    const json convergence = body_json(client_->Get(url + "/convergence"));
+    ASSERT_TRUE(convergence["lower_bound_km"].is_array()) << convergence.dump();
+    ASSERT_EQ(convergence["lower_bound_km"].size(), convergence["best_km"].size());
+    EXPECT_TRUE(convergence["lower_bound_km"].front().is_null());  // the memetic generations: no bound yet
+    EXPECT_NEAR(convergence["lower_bound_km"].back().get<double>(), result["lower_bound_km"].get<double>(), 1e-9);
+    auto chart = client_->Get(url + "/convergence.svg");
+    ASSERT_TRUE(chart);
+    EXPECT_NE(chart->body.find("class=\"bound\""), std::string::npos);
     auto bad = client_->Post("/v1/forests/" + std::to_string(forest) + "/plans", R"({"certify": "yes"})",
                              "application/json");
     EXPECT_EQ(bad->status, 400);
