@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # tests/validate_instances.sh LOOKOUT PROJECT_DIR
 # Solves every forest of bench/instances with `lookout solve` (default memetic, plus
-# exact where it fits, msga and the paper's rivals) and checks each plan with the
-# independent validator in tests/tools/validate_solution.py.
+# exact where it fits, msga and the paper's rivals) and of bench/fleet, and checks each
+# plan with the independent validator in tests/tools/validate_solution.py.
 set -uo pipefail
 lookout=$1
 project=$2
@@ -41,6 +41,18 @@ for forest in "$project"/bench/instances/*.json; do
     case "$(basename "$forest")" in
         scale*) ;;
         *) for rival in p-alns iga hgwode imo-ga; do check "$forest" "$rival" --generations 100; done ;;
+    esac
+done
+# The fleet forests (several bases and UAVs, round windows, no-fly zones): memetic plans
+# every one, exact proves the small single-UAV ones around their zones.
+for forest in "$project"/bench/fleet/*.json; do
+    case "$(basename "$forest")" in
+        best_known.json) continue ;;
+        fleet-*) check "$forest" memetic --time-limit 3 ;;
+        *) check "$forest" memetic ;;
+    esac
+    case "$(basename "$forest")" in
+        nofly-case1-*) check "$forest" exact ;;
     esac
 done
 echo "$failures failure(s)"

@@ -46,7 +46,8 @@ std::string district_with(const char* patch) {
 
 // Every fleet forest of bench/fleet reads, and its document reads back to the same forest.
 TEST(FleetForestJson, ReadsEveryFleetForestCopy) {
-    for (const char* name : {"fleet-open-s01", "nofly-case1-s01", "nofly-case3-s01"}) {
+    for (const char* name : {"fleet-open-s01", "fleet-battery-s01", "nofly-case1-s01", "nofly-case1-s02", "nofly-case1-s03",
+                             "nofly-case3-s01"}) {
         std::ifstream in(std::string(LOOKOUT_SOURCE_DIR) + "/bench/fleet/" + name + ".json");
         std::ostringstream text;
         text << in.rdbuf();
