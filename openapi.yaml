@@ -1573,6 +1573,11 @@ components:
         generations: {type: integer, description: The planned number (a cap).}
         best_km: {type: [number, "null"]}
         percent: {type: number, minimum: 0, maximum: 100}
+        lower_bound_km:
+          type: [number, "null"]
+          description: |
+            While an exact or certified plan's branch-and-cut runs, and after it: no plan of
+            the forest is shorter. Null for the other algorithms.
 
     PlanDocument:
       type: object

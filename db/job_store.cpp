@@ -24,8 +24,8 @@ constexpr std::array<StatusName, 5> kStatusNames{{
 // Columns read_job() expects, in order; the heavy text columns come last.
 constexpr std::string_view kJobColumns =
     "id, forest_id, status, algorithm, options_json, seed, idempotency_key, generation, generations, best_km, "
-    "percent, created_at, started_at, finished_at, error, partial, cancel_requested, attempts";
-constexpr int kHeavyColumn = 18;  // forest_json, result_json follow when selected
+    "percent, created_at, started_at, finished_at, error, partial, cancel_requested, attempts, lower_bound_km";
+constexpr int kHeavyColumn = 19;  // forest_json, result_json follow when selected
 
 Job read_job(const Statement& row, bool with_text, bool with_snapshot = true) {
     Job job;
@@ -48,6 +48,7 @@ Job read_job(const Statement& row, bool with_text, bool with_snapshot = true) {
     job.partial = row.column_int(15) != 0;
     job.cancel_requested = row.column_int(16) != 0;
     job.attempts = row.column_int(17);
+    job.progress.lower_bound_km = row.column_optional_double(18);
     if (with_text) {
         if (with_snapshot) job.forest_json = row.column_text(kHeavyColumn);
         job.result_json = row.column_optional_text(kHeavyColumn + 1);
@@ -180,14 +181,15 @@ std::optional<Job> JobStore::claim_next(std::string_view owner, std::int64_t lea
 
 void JobStore::record_progress(JobId id, const JobProgress& progress, std::int64_t lease_until_ms) {
     Statement update(connection_,
-                     "UPDATE plans SET generation = ?, generations = ?, best_km = ?, percent = ?, lease_until_ms = ? "
-                     "WHERE id = ? AND status = 'running'");
+                     "UPDATE plans SET generation = ?, generations = ?, best_km = ?, percent = ?, lower_bound_km = ?, "
+                     "lease_until_ms = ? WHERE id = ? AND status = 'running'");
     update.bind(1, progress.generation)
         .bind(2, progress.generations)
         .bind(3, progress.best_km)
         .bind(4, progress.percent)
-        .bind(5, lease_until_ms)
-        .bind(6, raw(id))
+        .bind(5, progress.lower_bound_km)
+        .bind(6, lease_until_ms)
+        .bind(7, raw(id))
         .run();
 }
 
@@ -195,7 +197,8 @@ bool JobStore::finish(JobId id, const JobOutcome& outcome) {
     Transaction transaction(connection_);
     Statement update(connection_,
                      "UPDATE plans SET status = ?, result_json = ?, partial = ?, generation = ?, generations = ?, "
-                     "best_km = ?, percent = ?, finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), lease_owner = NULL, lease_until_ms = NULL WHERE id = ? AND status = 'running'");
+                     "best_km = ?, percent = ?, lower_bound_km = ?, finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), "
+                     "lease_owner = NULL, lease_until_ms = NULL WHERE id = ? AND status = 'running'");
     update.bind(1, to_string(outcome.status))
         .bind(2, outcome.result_json)
         .bind(3, outcome.partial ? 1 : 0)
@@ -203,7 +206,8 @@ bool JobStore::finish(JobId id, const JobOutcome& outcome) {
         .bind(5, outcome.progress.generations)
         .bind(6, outcome.progress.best_km)
         .bind(7, outcome.progress.percent)
-        .bind(8, raw(id))
+        .bind(8, outcome.progress.lower_bound_km)
+        .bind(9, raw(id))
         .run();
     if (connection_.changes() != 1) return false;
 

@@ -26,6 +26,7 @@ struct JobProgress {
     int generations = 0;
     std::optional<double> best_km;
     double percent = 0;
+    std::optional<double> lower_bound_km;  // a branch-and-cut's bound so far
 };
 
 // One plan job. forest_json and result_json are left empty by list().

@@ -240,14 +240,20 @@ CREATE TABLE zone_corners (
 ) WITHOUT ROWID;
 )sql";
 
+// A running exact or certified plan shows its branch-and-cut's bound beside best_km.
+constexpr std::string_view kProgressBound = R"sql(
+ALTER TABLE plans ADD COLUMN lower_bound_km REAL;
+)sql";
+
 // Append only: a released migration never changes, a schema change is a new entry.
-const std::array<Migration, 6> kMigrations{{
+const std::array<Migration, 7> kMigrations{{
     {kInitialSchema},
     {{}, ids_never_come_back},
     {kSharedSnapshots, move_snapshots_out_of_plans},
     {kGeoReference},
     {kDropRoutes},
     {kFleets},
+    {kProgressBound},
 }};
 
 int pragma_int(Connection& connection, const char* pragma) {

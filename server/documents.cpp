@@ -79,7 +79,8 @@ json job_summary(const db::Job& job) {
     json progress = {{"generation", job.progress.generation},
                      {"generations", job.progress.generations},
                      {"best_km", job.progress.best_km ? json(*job.progress.best_km) : json(nullptr)},
-                     {"percent", job.progress.percent}};
+                     {"percent", job.progress.percent},
+                     {"lower_bound_km", job.progress.lower_bound_km ? json(*job.progress.lower_bound_km) : json(nullptr)}};
     const std::string self = plan_path(job.id);
     return {{"id", db::raw(job.id)},
             {"forest_id", db::raw(job.forest_id)},

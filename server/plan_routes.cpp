@@ -17,6 +17,7 @@
 #include "server/jobs/snapshot.h"
 #include "server/route_handlers.h"
 #include "server/http/thread_connections.h"
+#include "solver/branch_and_cut.h"
 #include "solver/exact.h"
 #include "solver/instance.h"
 
@@ -68,15 +69,14 @@ void send_plan_page(RouteContext& context,
     send_json(response, 200, page_document(std::move(items), page.next_cursor));
 }
 
-// A forest too large for the exact solver is refused now rather than by a worker. Only
-// a forest small enough for it gets a distance matrix here (a few hundred bytes); a larger
-// one is refused on its point count alone.
+// A forest too large for the exact solver (the dynamic program up to its size, the
+// branch-and-cut above it) is refused now on its point count, rather than by a worker.
 void require_exact_size(const solver::Forest& forest) {
-    if (forest.points.size() > static_cast<std::size_t>(solver::kExactMaxPoints))
+    if (forest.points.size() > static_cast<std::size_t>(solver::kBranchAndCutMaxPoints))
         throw solver::InfeasibleInstance("the forest has " + std::to_string(forest.points.size()) +
                                          " points; the exact solver takes at most " +
-                                         std::to_string(solver::kExactMaxPoints) + " (use the memetic algorithm)");
-    solver::require_exact_size(solver::Instance(forest));
+                                         std::to_string(solver::kBranchAndCutMaxPoints) +
+                                         " (use the memetic algorithm)");
 }
 
 // Several UAVs or a round window: only memetic plans a fleet (the other algorithms fly

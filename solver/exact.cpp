@@ -292,7 +292,7 @@ void prove(const Instance& instance, const SolveOptions& options, Clock::time_po
         const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
         if (options.on_progress)
             options.on_progress(Progress{result.generations_run, result.generations, best_km,
-                                         std::min(1.0, elapsed / total_s)});
+                                         std::min(1.0, elapsed / total_s), bound_km});
         if (options.on_bound) options.on_bound(best_km, bound_km);
     };
     BranchAndCutResult proof = branch_and_cut(instance, result.plan, search);
@@ -344,7 +344,7 @@ SolveResult run_exact(const Instance& instance, const SolveOptions& options) {
     result.generations = 1;
     result.generations_run = 1;
     if (options.on_progress)
-        options.on_progress(Progress{1, 1, result.plan.total_km, 1.0});
+        options.on_progress(Progress{1, 1, result.plan.total_km, 1.0, result.plan.total_km});
     if (options.on_bound) options.on_bound(result.plan.total_km, result.plan.total_km);
     return result;
 }

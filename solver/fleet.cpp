@@ -152,7 +152,7 @@ class FleetSearch {
 
     void report(int generation, long long step, long long total_steps) {
         if (!options_.on_progress) return;
-        options_.on_progress(Progress{generation, generations_, best_km(), fraction(step, total_steps)});
+        options_.on_progress(Progress{generation, generations_, best_km(), fraction(step, total_steps), std::nullopt});
     }
 
     void offer(const FleetRoutes& routes) {

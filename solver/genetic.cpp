@@ -171,7 +171,7 @@ SolveResult run_genetic(const Instance& instance, const SolveOptions& options, G
                 const std::chrono::duration<double, std::milli> elapsed = Clock::now() - start;
                 fraction = std::max(fraction, elapsed.count() / static_cast<double>(options.time_limit->count()));
             }
-            options.on_progress(Progress{generation, generations, best_km, std::min(fraction, 1.0)});
+            options.on_progress(Progress{generation, generations, best_km, std::min(fraction, 1.0), std::nullopt});
         }
     }
 

@@ -90,7 +90,7 @@ class Memetic {
     void report(int generation) {
         if (!options_.on_progress) return;
         const double fraction = std::max(static_cast<double>(generation) / generations_, time_fraction());
-        options_.on_progress(Progress{generation, generations_, population_.best().km, std::min(1.0, fraction)});
+        options_.on_progress(Progress{generation, generations_, population_.best().km, std::min(1.0, fraction), std::nullopt});
     }
 
     Individual educate(RoundOrders orders) {

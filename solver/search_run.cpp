@@ -44,7 +44,7 @@ void SearchRun::end_generation(int generation) {
         const std::chrono::duration<double, std::milli> elapsed = Clock::now() - start_;
         fraction = std::max(fraction, elapsed.count() / static_cast<double>(options_.time_limit->count()));
     }
-    options_.on_progress(Progress{generation, generations_, best_km_, std::min(fraction, 1.0)});
+    options_.on_progress(Progress{generation, generations_, best_km_, std::min(fraction, 1.0), std::nullopt});
 }
 
 SolveResult SearchRun::finish(const Instance& instance) {

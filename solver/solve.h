@@ -26,6 +26,8 @@ struct Progress {
     int generations = 0;    // the planned number (the cap)
     double best_km = 0;     // best total so far
     double fraction = 0;    // 0..1, the larger of generation and time-limit progress
+    // While a branch-and-cut runs (exact, certify): no plan is shorter than this.
+    std::optional<double> lower_bound_km;
 };
 
 struct SolveOptions {

@@ -11,7 +11,8 @@
 
 namespace lookout::server {
 db::JobProgress to_job_progress(const solver::Progress& progress) {
-    return {progress.generation, progress.generations, progress.best_km, progress.fraction * 100.0};
+    return {progress.generation, progress.generations, progress.best_km, progress.fraction * 100.0,
+            progress.lower_bound_km};
 }
 
 db::JobOutcome run_job(const db::Job& job,
@@ -51,6 +52,7 @@ db::JobOutcome run_job(const db::Job& job,
             document["convergence_lower_bound"] = result.lower_bound_km_per_generation;
         outcome.result_json = document.dump();
         outcome.progress.best_km = result.plan.total_km;
+        if (result.plan.certificate) outcome.progress.lower_bound_km = result.plan.certificate->lower_bound_km;
     }
     if (result.stopped && result.generations > 0)
         outcome.progress.percent = 100.0 * result.generations_run / result.generations;

@@ -121,17 +121,20 @@ TEST_F(JobStoreTest, ClaimIsExclusiveAcrossConnections) {
 TEST_F(JobStoreTest, FinishStoresResultAndConvergenceTogether) {
     const auto id = jobs_.create(new_job()).id;
     ASSERT_TRUE(jobs_.claim_next("me", 1000));
-    jobs_.record_progress(id, {.generation = 3, .generations = 10, .best_km = 12.5, .percent = 30}, 2000);
+    jobs_.record_progress(
+        id, {.generation = 3, .generations = 10, .best_km = 12.5, .percent = 30, .lower_bound_km = 9.5}, 2000);
     EXPECT_EQ(jobs_.get(id).progress.generation, 3);
+    EXPECT_EQ(jobs_.get(id).progress.lower_bound_km, 9.5);
     JobOutcome outcome;
     outcome.result_json = R"({"total_km":10})";
     outcome.best_km_per_generation = {12.5, 11.0, 10.0};
-    outcome.progress = {.generation = 3, .generations = 10, .best_km = 10.0, .percent = 100};
+    outcome.progress = {.generation = 3, .generations = 10, .best_km = 10.0, .percent = 100, .lower_bound_km = 10.0};
     EXPECT_TRUE(jobs_.finish(id, outcome));
     const auto job = jobs_.get(id);
     EXPECT_EQ(job.status, JobStatus::succeeded);
     EXPECT_EQ(job.result_json, R"({"total_km":10})");
     EXPECT_TRUE(job.finished_at);
+    EXPECT_EQ(job.progress.lower_bound_km, 10.0);
     EXPECT_EQ(jobs_.convergence(id), (std::vector<double>{12.5, 11.0, 10.0}));
     EXPECT_FALSE(jobs_.finish(id, outcome));  // no longer running
 }

@@ -56,9 +56,10 @@ TEST(InstancesHttp, EveryInstanceWithEveryAlgorithmValidates) {
             runs.push_back(std::move(run));
         }
     }
-    // Exact is refused for forests above its size limit, at submission.
-    const auto case3 = create_forest(*client, read_text(source_dir() / "bench" / "instances" / "case3-s01.json"));
-    auto refused = client->Post("/v1/forests/" + std::to_string(case3) + "/plans", R"({"algorithm": "exact"})",
+    // Exact (the branch-and-cut above the dynamic program's size) is refused for forests
+    // above its size limit, at submission.
+    const auto large = create_forest(*client, read_text(source_dir() / "bench" / "instances" / "scale1000-s01.json"));
+    auto refused = client->Post("/v1/forests/" + std::to_string(large) + "/plans", R"({"algorithm": "exact"})",
                                 "application/json");
     ASSERT_TRUE(refused);
     EXPECT_EQ(refused->status, 422);

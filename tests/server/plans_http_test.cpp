@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <set>
+#include <thread>
 
 #include "db/sqlite.h"
 #include "tests/support/temp_dir.h"
@@ -119,6 +121,29 @@ TEST_F(PlansHttp, IdempotencyKeyReturnsTheSamePlan) {
     EXPECT_EQ(count_rows(db_path_, "plans"), 1);
 }
 
+// The branch-and-cut's bound reaches the plan's progress while it still runs, beside the
+// incumbent's km.
+TEST_F(PlansHttp, ARunningExactPlanShowsItsBound) {
+    const auto forest = create_forest(*client_, instance("scale200-s01"));
+    const auto id = submit_plan(*client_, forest, {{"algorithm", "exact"}, {"time_limit_s", 8}});
+    bool seen_running = false;
+    json plan;
+    for (int poll = 0; poll < 300; ++poll) {
+        plan = body_json(client_->Get(plan_url(id)));
+        const json& progress = plan["progress"];
+        if (plan["status"] == "running" && progress["lower_bound_km"].is_number()) {
+            EXPECT_LE(progress["lower_bound_km"].get<double>(), progress["best_km"].get<double>() + 1e-9);
+            seen_running = true;
+            break;
+        }
+        if (plan["status"] != "queued" && plan["status"] != "running") break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    EXPECT_TRUE(seen_running) << plan.dump();
+    client_->Delete(plan_url(id).c_str());
+    wait_for_plan(*client_, id);
+}
+
 TEST_F(PlansHttp, CertifyAddsTheBoundToThePlan) {
     const auto forest = create_forest(*client_, instance("case2-s01"));
     const auto plan = wait_for_plan(*client_, submit_plan(*client_, forest,
@@ -130,6 +155,7 @@ TEST_F(PlansHttp, CertifyAddsTheBoundToThePlan) {
     EXPECT_LE(result["lower_bound_km"].get<double>(), result["total_km"].get<double>() + 1e-9);
     EXPECT_TRUE(result["proven_optimal"].get<bool>()) << result.dump();
     EXPECT_NEAR(result["gap_pct"].get<double>(), 0.0, 1e-6);
+    EXPECT_EQ(plan["progress"]["lower_bound_km"], result["lower_bound_km"]);
     // The convergence document and chart show the bound beside the best km.
     const std::string url = plan_url(plan["id"].get<std::int64_t>());
     const json convergence = body_json(client_->Get(url + "/convergence"));
