@@ -18,7 +18,6 @@
 #include "server/route_handlers.h"
 #include "server/http/thread_connections.h"
 #include "solver/branch_and_cut.h"
-#include "solver/exact.h"
 #include "solver/instance.h"
 
 namespace lookout::server {

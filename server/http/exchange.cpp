@@ -11,7 +11,6 @@ Request::Request(const httplib::Request& raw) : method(raw.method), path(raw.pat
 
 bool Request::has_header(const char* name) const { return raw_.has_header(name); }
 std::string Request::get_header_value(const char* name) const { return raw_.get_header_value(name); }
-std::size_t Request::get_header_value_count(const char* name) const { return raw_.get_header_value_count(name); }
 bool Request::has_param(const char* name) const { return raw_.has_param(name); }
 std::string Request::get_param_value(const char* name) const { return raw_.get_param_value(name); }
 
@@ -27,7 +26,6 @@ void Response::set_content(std::string body, const char* content_type) {
     raw_.set_content(std::move(body), content_type);
 }
 void Response::clear_headers() { raw_.headers.clear(); }
-bool Response::has_body() const { return !raw_.body.empty() || raw_.content_provider_; }
 
 namespace {
 

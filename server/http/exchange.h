@@ -28,7 +28,6 @@ class Request {
     bool has_header(const char* name) const;
     // The header's first value; empty when absent.
     std::string get_header_value(const char* name) const;
-    std::size_t get_header_value_count(const char* name) const;
     bool has_param(const char* name) const;
     std::string get_param_value(const char* name) const;
     // The n-th group (1-based) the route's pattern captured: an id, a file name.
@@ -49,7 +48,6 @@ class Response {
     void set_content(std::string body, const char* content_type);
     // Drops every header set so far (an error answer replacing a half-built one).
     void clear_headers();
-    bool has_body() const;
 
   private:
     httplib::Response& raw_;
