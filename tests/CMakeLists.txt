@@ -32,6 +32,16 @@ if(LOOKOUT_PCH)
     target_precompile_headers(server_tests PRIVATE <gtest/gtest.h> <httplib.h> <nlohmann/json.hpp>)
 endif()
 
+# A real PostgreSQL server for the tests that need one (tests/support/postgres.h): started
+# once per ctest run before the first of them, stopped after the last, also when tests
+# fail. A test asks for it with FIXTURES_REQUIRED postgres and finds its URL through
+# LOOKOUT_TEST_POSTGRES_DIR.
+set(LOOKOUT_TEST_POSTGRES_DIR ${CMAKE_BINARY_DIR}/test-postgres)
+add_test(NAME postgres_start COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/postgres.sh start ${LOOKOUT_TEST_POSTGRES_DIR})
+add_test(NAME postgres_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/postgres.sh stop ${LOOKOUT_TEST_POSTGRES_DIR})
+set_tests_properties(postgres_start PROPERTIES FIXTURES_SETUP postgres LABELS postgres)
+set_tests_properties(postgres_stop PROPERTIES FIXTURES_CLEANUP postgres LABELS postgres)
+
 # solver/ must stay free of I/O and of the layers above it.
 add_test(NAME solver_has_no_io_includes
     COMMAND ${CMAKE_COMMAND} -DSOLVER_DIR=${PROJECT_SOURCE_DIR}/solver -P ${CMAKE_CURRENT_SOURCE_DIR}/check_solver_includes.cmake)
