@@ -1704,6 +1704,9 @@ components:
         id: {type: integer, description: "GET /v1/forests/{id}/geojson: the forest's id."}
         plan_id: {type: integer, description: "GET /v1/plans/{pid}/geojson: the plan's id."}
         total_km: {type: number, description: "Plans: the total flight distance."}
+        lower_bound_km: {type: [number, "null"], description: "Certified plans (exact, certify): the proven lower bound on total_km."}
+        gap_pct: {type: [number, "null"], description: "Certified plans: how far total_km may be above the optimum, in percent."}
+        proven_optimal: {type: boolean, description: "Certified plans: total_km is the optimum."}
         rounds: {type: integer, description: "Older exports: flights per day (now a property of the base)."}
         uav: {$ref: "#/components/schemas/Uav"}
         features:
@@ -1717,9 +1720,22 @@ components:
                 type: object
                 required: [type, coordinates]
                 properties:
-                  type: {type: string, enum: [Point, LineString, MultiLineString]}
+                  type: {type: string, enum: [Point, LineString, MultiLineString, Polygon]}
                   coordinates: {type: array}
-              properties: {type: object}
+              properties:
+                type: object
+                description: >-
+                  What the feature is. Bases are Points with role "base"; the forest's first
+                  base also carries the forest's settings in names of at most 10 characters
+                  (Shapefile's limit): forest, rounds, leg_km, sortie_km, speed_kmh,
+                  turn_min (uav.turnaround_min), round_min (round_minutes), crs, and for a
+                  planar forest origin_lon/origin_lat. In a fleet forest every base has name
+                  and uavs. No-fly zones are Polygons of one closed ring with role "zone" and
+                  name. Inspection points are Points with role "point", name and level. In a
+                  plan, each sortie is a LineString along its flown path (zone corners
+                  included) with round, sortie, base, uav, km, stops and, when the UAV has a
+                  speed, minutes; its stops are Points with role "stop", name, level, round,
+                  sortie and order.
 
     FieldError:
       type: object
