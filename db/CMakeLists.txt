@@ -1,6 +1,9 @@
-# db library: the SQLite store (schema, migrations, every SQL statement).
+# db library: the store (schema, migrations, every SQL statement) on SQLite or PostgreSQL.
+find_package(PostgreSQL REQUIRED)
 add_library(lookout_db STATIC
-    sqlite.cpp
+    connection.cpp
+    sqlite_backend.cpp
+    postgres_backend.cpp
     migrations.cpp
     snapshots.cpp
     forest_store.cpp
@@ -8,5 +11,5 @@ add_library(lookout_db STATIC
     job_store.cpp
 )
 add_library(lookout::db ALIAS lookout_db)
-target_link_libraries(lookout_db PUBLIC lookout_solver PRIVATE SQLite::SQLite3 lookout_options)
+target_link_libraries(lookout_db PUBLIC lookout_solver PRIVATE SQLite::SQLite3 PostgreSQL::PostgreSQL lookout_options)
 target_include_directories(lookout_db PUBLIC ${PROJECT_SOURCE_DIR})

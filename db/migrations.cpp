@@ -285,7 +285,7 @@ class ForeignKeysOff {
 void require_foreign_keys_hold(Connection& connection, int version) {
     Statement check(connection, "PRAGMA foreign_key_check");
     if (check.step())
-        throw Error("migration " + std::to_string(version) + " of " + connection.path() + " left a row of " +
+        throw Error("migration " + std::to_string(version) + " of " + connection.location() + " left a row of " +
                         check.column_text(0) + " whose parent is missing",
                     1, 1);
 }
@@ -295,7 +295,7 @@ void require_foreign_keys_hold(Connection& connection, int version) {
 int schema_version() { return static_cast<int>(kMigrations.size()); }
 
 void require_compatible(Connection& connection) {
-    const std::string& path = connection.path();
+    const std::string& path = connection.location();
     const int application = pragma_int(connection, "application_id");
     if (application != 0 && application != kApplicationId)
         throw Error(path + " is not a Lookout database (it belongs to another application: application_id " +

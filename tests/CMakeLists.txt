@@ -13,7 +13,7 @@ function(lookout_test_suite layer)
     target_compile_definitions(${layer}_tests PRIVATE
         LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         LOOKOUT_BINARY="$<TARGET_FILE:lookout>")
-    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer} ${LOOKOUT_${layer}_TEST_PROPERTIES})
 endfunction()
 
 lookout_test_suite(solver lookout::solver)
@@ -22,6 +22,9 @@ if(TARGET solver_tests)
     target_link_libraries(solver_tests PRIVATE nlohmann_json::nlohmann_json)
 endif()
 lookout_test_suite(api lookout::api)
+# The db tests run on PostgreSQL too (the fixture postgres, below).
+set(LOOKOUT_TEST_POSTGRES_DIR ${CMAKE_BINARY_DIR}/test-postgres)
+set(LOOKOUT_db_TEST_PROPERTIES FIXTURES_REQUIRED postgres ENVIRONMENT LOOKOUT_TEST_POSTGRES_DIR=${LOOKOUT_TEST_POSTGRES_DIR})
 lookout_test_suite(db lookout::db)
 lookout_test_suite(server lookout::server)
 lookout_test_suite(cli lookout::cli)

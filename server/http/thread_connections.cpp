@@ -19,7 +19,7 @@ db::Connection& ThreadConnections::get() {
             try {
                 existing->reopen();
             } catch (const db::Error& e) {
-                spdlog::warn("cannot reopen {}: {}", existing->path(), e.what());
+                spdlog::warn("cannot reopen {}: {}", existing->location(), e.what());
             }
         }
         return *existing;
