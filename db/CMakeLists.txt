@@ -4,7 +4,9 @@ add_library(lookout_db STATIC
     connection.cpp
     sqlite_backend.cpp
     postgres_backend.cpp
+    pool.cpp
     migrations.cpp
+    postgres_migrations.cpp
     snapshots.cpp
     forest_store.cpp
     fleet_store.cpp

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "db/postgres_migrations.h"
 #include "db/snapshots.h"
 
 namespace lookout::db {
@@ -292,9 +293,15 @@ void require_foreign_keys_hold(Connection& connection, int version) {
 
 }  // namespace
 
+// A migration added here has its PostgreSQL twin, with the same number, in
+// postgres_migrations.cpp (a test compares the two schemas).
 int schema_version() { return static_cast<int>(kMigrations.size()); }
 
 void require_compatible(Connection& connection) {
+    if (connection.dialect() == Dialect::postgresql) {
+        detail::postgres_require_compatible(connection, schema_version());
+        return;
+    }
     const std::string& path = connection.location();
     const int application = pragma_int(connection, "application_id");
     if (application != 0 && application != kApplicationId)
@@ -319,6 +326,10 @@ void migrate(Connection& connection) { migrate_to(connection, schema_version());
 
 void migrate_to(Connection& connection, int target_version) {
     if (!connection.autocommit()) throw Error("migrate: called inside a transaction", 1, 1);
+    if (connection.dialect() == Dialect::postgresql) {
+        detail::postgres_migrate_to(connection, target_version, schema_version());
+        return;
+    }
     const ForeignKeysOff foreign_keys_off(connection);
     // BEGIN IMMEDIATE before reading the version: two processes starting on one file
     // cannot both apply the same migration.
@@ -337,7 +348,13 @@ void migrate_to(Connection& connection, int target_version) {
     }
 }
 
-std::unique_ptr<Connection> open_database(const std::string& path) {
+std::unique_ptr<Connection> open_database(const std::string& location) {
+    if (is_postgres_location(location)) {
+        auto connection = std::make_unique<Connection>(location);
+        migrate(*connection);
+        return connection;
+    }
+    const std::string& path = location;
     ConnectionOptions options;
     options.set_wal = false;  // not before the file is known to be ours
     auto connection = std::make_unique<Connection>(path, options);

@@ -177,9 +177,12 @@ class PostgresConnection final : public ConnectionBackend {
         if (PQtransactionStatus(conn_) != PQTRANS_IDLE) return false;
         // An idle connection whose server went away has a readable socket (the server's
         // farewell, then end of file): reading it tells.
-        pollfd socket{PQsocket(conn_), POLLIN, 0};
-        if (::poll(&socket, 1, 0) > 0 && (PQconsumeInput(conn_) == 0 || PQstatus(conn_) != CONNECTION_OK))
-            broken_ = true;
+        // libpq sees the end of file on the read after the one that got the farewell.
+        for (int reads = 0; reads < 4 && !broken_; ++reads) {
+            pollfd socket{PQsocket(conn_), POLLIN, 0};
+            if (::poll(&socket, 1, 0) <= 0) break;
+            if (PQconsumeInput(conn_) == 0 || PQstatus(conn_) != CONNECTION_OK) broken_ = true;
+        }
         return broken_;
     }
 
