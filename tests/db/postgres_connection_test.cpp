@@ -118,6 +118,58 @@ TEST_F(PostgresConnectionTest, OneStatementTakesAValueOneTimeAndNullTheNext) {
     }
 }
 
+TEST_F(PostgresConnectionTest, DoublesKeepInfinitiesAndNan) {
+    connection_.exec("CREATE TABLE t (d DOUBLE PRECISION)");
+    const double values[] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN(), 1e300, -0.0, 5e-324};
+    for (const double value : values) Statement(connection_, "INSERT INTO t VALUES (?)").bind(1, value).run();
+    Statement read(connection_, "SELECT d FROM t");
+    for (const double value : values) {
+        ASSERT_TRUE(read.step());
+        if (std::isnan(value))
+            EXPECT_TRUE(std::isnan(read.column_double(0)));
+        else
+            EXPECT_EQ(read.column_double(0), value);
+    }
+}
+
+TEST_F(PostgresConnectionTest, TextWithANulCharacterIsRefusedBeforeTheServer) {
+    Statement query(connection_, "SELECT ?");
+    EXPECT_THROW(query.bind(1, std::string_view("a\0b", 3)), Error);
+}
+
+TEST_F(PostgresConnectionTest, AStatementIsPreparedOncePerParameterTypes) {
+    const char* sql = "SELECT coalesce(?, 5) + 1";
+    for (int round = 0; round < 3; ++round) {
+        Statement query(connection_, sql);
+        query.bind(1, 1);
+        ASSERT_TRUE(query.step());
+        EXPECT_EQ(query.column_int(0), 2);
+    }
+    {
+        Statement query(connection_, sql);
+        query.bind_null(1);
+        ASSERT_TRUE(query.step());
+        EXPECT_EQ(query.column_int(0), 6);
+    }
+    Statement prepared(connection_, "SELECT count(*) FROM pg_prepared_statements WHERE statement LIKE 'SELECT coalesce($1, 5)%'");
+    ASSERT_TRUE(prepared.step());
+    EXPECT_EQ(prepared.column_int(0), 2);  // bigint, and no type for NULL
+}
+
+TEST_F(PostgresConnectionTest, AStatementRunsAgainAfterReset) {
+    Statement query(connection_, "SELECT ?::bigint * 2");
+    query.bind(1, 3);
+    ASSERT_TRUE(query.step());
+    EXPECT_EQ(query.column_int(0), 6);
+    query.reset();
+    query.bind(1, 4);
+    ASSERT_TRUE(query.step());
+    EXPECT_EQ(query.column_int(0), 8);
+    EXPECT_FALSE(query.step());
+    EXPECT_THROW(query.bind(2, 1), Error);
+}
+
 TEST_F(PostgresConnectionTest, ChangesCountsTheLastWrite) {
     connection_.exec("CREATE TABLE t (i BIGINT)");
     connection_.exec("INSERT INTO t VALUES (1), (2), (3)");

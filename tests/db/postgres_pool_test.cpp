@@ -104,77 +104,76 @@ TEST(ConnectionPool, WorksOnSqliteToo) {
     connection->exec("CREATE TABLE t (v INTEGER)");
 }
 
-// Stops and starts the test's own server, so these share one for speed.
-class RestartTest : public ::testing::Test {
-  protected:
-    static void SetUpTestSuite() { server_ = new testing::OwnPostgresServer(); }
-    static void TearDownTestSuite() {
-        delete server_;
-        server_ = nullptr;
-    }
-    static testing::OwnPostgresServer* server_;
-};
-testing::OwnPostgresServer* RestartTest::server_ = nullptr;
-
-TEST_F(RestartTest, AConnectionReopensAfterTheServerRestarts) {
-    Connection connection(server_->url());
-    connection.exec("CREATE TABLE IF NOT EXISTS t (v BIGINT)");
-    server_->halt();
-    try {
-        Statement(connection, "INSERT INTO t VALUES (1)").run();
-        FAIL() << "wrote to a stopped server";
-    } catch (const Error& e) {
-        EXPECT_TRUE(e.is_storage_unavailable()) << e.what();
-    }
-    EXPECT_TRUE(connection.needs_reopen());
-    try {
-        connection.reopen();
-        FAIL() << "reconnected to a stopped server";
-    } catch (const Error& e) {
-        EXPECT_TRUE(e.is_storage_unavailable()) << e.what();
-    }
-    server_->restart();
-    connection.reopen();
-    EXPECT_FALSE(connection.needs_reopen());
-    Statement(connection, "INSERT INTO t VALUES (1)").run();
-    EXPECT_EQ(connection.changes(), 1);
-}
-
-TEST_F(RestartTest, AnIdleConnectionKnowsItsServerRestartedBeforeItsNextStatement) {
-    Connection connection(server_->url());
-    Statement(connection, "SELECT 1").run();
-    server_->restart();
-    // The server's farewell reaches the socket soon after it goes; no statement needed.
-    const auto deadline = std::chrono::steady_clock::now() + 5s;
-    while (!connection.needs_reopen() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
-    EXPECT_TRUE(connection.needs_reopen());
-}
-
-TEST_F(RestartTest, ThePoolHandsOutAReconnectedConnectionAfterARestart) {
-    ConnectionPool pool(server_->url(), 2);
-    std::int64_t before = 0;
+// The test's own server, restarted (as after a crash: immediate stop) and halted. One
+// test, so that one cluster serves every step.
+TEST(ServerRestart, ConnectionsPoolsAndListenersRecover) {
+    testing::OwnPostgresServer server;
+    Connection idle(server.url());
+    idle.exec("CREATE TABLE t (v BIGINT)");
+    Connection listener(server.url());
+    listener.listen("lookout_jobs");
+    ConnectionPool pool(server.url(), 2);
+    std::int64_t pooled_pid = 0;
     {
         auto connection = pool.acquire(1s);
-        before = backend_pid(*connection);
+        pooled_pid = backend_pid(*connection);
     }
-    server_->restart();
-    // restart() returns once the old server's processes are gone, their sockets closed.
-    auto connection = pool.acquire(1s);
-    EXPECT_NE(backend_pid(*connection), before);
-    EXPECT_EQ(pool.open_connections(), 1);
-}
 
-TEST_F(RestartTest, ListensAgainAfterAReopen) {
-    Connection listener(server_->url());
-    listener.listen("lookout_jobs");
-    server_->restart();
-    while (!listener.needs_reopen()) std::this_thread::sleep_for(10ms);
-    listener.reopen();
-    Connection sender(server_->url());
-    sender.exec("NOTIFY lookout_jobs, 'after'");
-    const auto notification = listener.wait_for_notification(5s);
-    ASSERT_TRUE(notification.has_value());
-    EXPECT_EQ(notification->payload, "after");
+    server.restart();
+    {
+        SCOPED_TRACE("after a restart");
+        // restart() returns once the old server's processes are gone, their sockets
+        // closed: an idle connection knows before its next statement fails.
+        EXPECT_TRUE(idle.needs_reopen());
+        auto connection = pool.acquire(1s);
+        EXPECT_NE(backend_pid(*connection), pooled_pid);
+        EXPECT_EQ(pool.open_connections(), 1);
+
+        ASSERT_TRUE(listener.needs_reopen());
+        listener.reopen();
+        Connection sender(server.url());
+        sender.exec("NOTIFY lookout_jobs, 'after'");
+        const auto notification = listener.wait_for_notification(5s);
+        ASSERT_TRUE(notification.has_value());
+        EXPECT_EQ(notification->payload, "after");
+    }
+
+    idle.reopen();
+    server.halt();
+    {
+        SCOPED_TRACE("while the server is down");
+        try {
+            Statement(idle, "INSERT INTO t VALUES (1)").run();
+            FAIL() << "wrote to a stopped server";
+        } catch (const Error& e) {
+            EXPECT_TRUE(e.is_storage_unavailable()) << e.what();
+        }
+        EXPECT_TRUE(idle.needs_reopen());
+        try {
+            idle.reopen();
+            FAIL() << "reconnected to a stopped server";
+        } catch (const Error& e) {
+            EXPECT_TRUE(e.is_storage_unavailable()) << e.what();
+        }
+        try {
+            pool.acquire(1s);
+            FAIL() << "the pool connected to a stopped server";
+        } catch (const Error& e) {
+            EXPECT_TRUE(e.is_storage_unavailable()) << e.what();
+        }
+        EXPECT_THROW(listener.wait_for_notification(1s), Error);
+    }
+
+    server.restart();
+    {
+        SCOPED_TRACE("after the server is back");
+        idle.reopen();
+        EXPECT_FALSE(idle.needs_reopen());
+        Statement(idle, "INSERT INTO t VALUES (1)").run();
+        EXPECT_EQ(idle.changes(), 1);
+        auto connection = pool.acquire(1s);
+        EXPECT_GT(backend_pid(*connection), 0);
+    }
 }
 
 TEST(Notifications, DeliveredOnCommitOnly) {
