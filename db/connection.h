@@ -177,8 +177,11 @@ class Connection {
 // prepared once and reused.
 // PostgreSQL: a bound int64 is sent as bigint, a double as double precision, text as
 // text, NULL with no type (the server infers it from the SQL around it; where it cannot,
-// as in `? IS NULL`, write CAST(? AS BIGINT)). Columns are read from the server's text
-// form: column_int64 of a boolean is 0 or 1.
+// as in `? IS NULL`, write CAST(? AS BIGINT)). A bigint goes into an INTEGER column and
+// compares with one, but a function that takes an integer (substr, round) needs
+// CAST(? AS INTEGER). The statement is prepared on the server at the first step(), for
+// the types then bound: bad SQL throws there, not in the constructor. Columns are read
+// from the server's text form: column_int64 of a boolean is 0 or 1.
 class Statement {
   public:
     Statement(Connection& connection, std::string_view sql);

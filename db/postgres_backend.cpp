@@ -33,9 +33,20 @@ struct ResultDeleter {
 };
 using Result = std::unique_ptr<PGresult, ResultDeleter>;
 
-std::string trimmed(const char* text) {
-    std::string message = text ? text : "";
-    while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+// libpq's messages end in a newline and may span lines ("\n\tIs the server running..."):
+// one line reads better in a log and in a problem document.
+std::string one_line(const char* text) {
+    std::string message;
+    bool space = false;
+    for (const char* c = text ? text : ""; *c; ++c) {
+        if (*c == '\n' || *c == '\t' || *c == ' ') {
+            space = !message.empty();
+            continue;
+        }
+        if (space) message += ' ';
+        space = false;
+        message += *c;
+    }
     return message;
 }
 
@@ -100,7 +111,7 @@ class PostgresConnection final : public ConnectionBackend {
         const char* values[] = {"lookout", connect_timeout.c_str(), "UTF8", url.c_str(), nullptr};
         conn_ = PQconnectdbParams(keywords, values, 1);
         if (!conn_ || PQstatus(conn_) != CONNECTION_OK) {
-            const std::string message = "connect to " + shown_ + ": " + (conn_ ? trimmed(PQerrorMessage(conn_)) : "out of memory");
+            const std::string message = "connect to " + shown_ + ": " + (conn_ ? one_line(PQerrorMessage(conn_)) : "out of memory");
             PQfinish(conn_);
             throw Error::with_sqlstate(message, kCannotConnect);
         }
@@ -127,9 +138,13 @@ class PostgresConnection final : public ConnectionBackend {
         std::string sqlstate = state ? state : "";
         const bool lost = PQstatus(conn_) != CONNECTION_OK;
         if (sqlstate.empty()) sqlstate = lost ? kConnectionLost : "XX000";
-        const std::string detail = trimmed(result ? PQresultErrorMessage(result) : PQerrorMessage(conn_));
-        if (sqlstate == "23505") throw Conflict(std::string(what) + ": " + detail);
-        Error error = Error::with_sqlstate(std::string(what) + " on " + shown_ + ": " + detail, sqlstate);
+        const char* primary = result ? PQresultErrorField(result, PG_DIAG_MESSAGE_PRIMARY) : nullptr;
+        // A conflict's message may reach a client: the server's sentence, no location.
+        if (sqlstate == "23505") throw Conflict(std::string(what) + ": " + one_line(primary));
+        const char* detail = result ? PQresultErrorField(result, PG_DIAG_MESSAGE_DETAIL) : nullptr;
+        std::string message = primary ? one_line(primary) : one_line(PQerrorMessage(conn_));
+        if (detail) message += " (" + one_line(detail) + ")";
+        Error error = Error::with_sqlstate(std::string(what) + " on " + shown_ + ": " + message, sqlstate);
         if (lost || error.is_storage_unavailable()) broken_ = true;
         throw error;
     }
@@ -197,7 +212,7 @@ class PostgresConnection final : public ConnectionBackend {
     std::optional<Notification> wait_for_notification(std::chrono::milliseconds timeout) override {
         const auto deadline = std::chrono::steady_clock::now() + timeout;
         for (;;) {
-            if (PQconsumeInput(conn_) == 0) fail(nullptr, "wait for notification");
+            if (PQconsumeInput(conn_) == 0 || PQstatus(conn_) != CONNECTION_OK) fail(nullptr, "wait for notification");
             if (PGnotify* notify = PQnotifies(conn_)) {
                 Notification notification{notify->relname, notify->extra ? notify->extra : ""};
                 PQfreemem(notify);

@@ -251,7 +251,12 @@ TEST_F(PostgresConnectionTest, CommitAfterAFailedStatementThrowsAndKeepsNothing)
 TEST_F(PostgresConnectionTest, UniqueViolationIsAConflict) {
     connection_.exec("CREATE TABLE t (name TEXT PRIMARY KEY, other TEXT UNIQUE)");
     Statement(connection_, "INSERT INTO t VALUES (?, ?)").bind(1, "a").bind(2, "x").run();
-    EXPECT_THROW(Statement(connection_, "INSERT INTO t VALUES (?, ?)").bind(1, "a").bind(2, "y").run(), Conflict);
+    try {
+        Statement(connection_, "INSERT INTO t VALUES (?, ?)").bind(1, "a").bind(2, "y").run();
+        FAIL() << "a duplicate primary key was stored";
+    } catch (const Conflict& e) {
+        EXPECT_STREQ(e.what(), "step: duplicate key value violates unique constraint \"t_pkey\"");
+    }
     EXPECT_THROW(Statement(connection_, "INSERT INTO t VALUES (?, ?)").bind(1, "b").bind(2, "x").run(), Conflict);
     // The connection stays usable.
     Statement(connection_, "INSERT INTO t VALUES (?, ?)").bind(1, "b").bind(2, "y").run();
@@ -310,6 +315,7 @@ TEST(PostgresConnect, AServerThatIsNotThereIsUnavailable) {
     } catch (const Error& e) {
         EXPECT_TRUE(e.is_storage_unavailable()) << e.what();
         EXPECT_EQ(std::string(e.what()).find("secret"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
     }
 }
 
