@@ -6,6 +6,8 @@ add_library(lookout_db STATIC
     forest_store.cpp
     fleet_store.cpp
     job_store.cpp
+    job_queue_store.cpp
+    store_sql.cpp
 )
 add_library(lookout::db ALIAS lookout_db)
 target_link_libraries(lookout_db PUBLIC lookout_solver PRIVATE SQLite::SQLite3 lookout_options)

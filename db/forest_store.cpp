@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "db/store_sql.h"
+
 namespace lookout::db {
 namespace {
 
@@ -81,6 +83,12 @@ bool ForestStore::exists(ForestId id) {
     Statement query(connection_, "SELECT 1 FROM forests WHERE id = ?");
     query.bind(1, raw(id));
     return query.step();
+}
+
+void ForestStore::lock(ForestId id) {
+    Statement query(connection_, expand_sql(connection_, "SELECT id FROM forests WHERE id = ?{for_update}"));
+    query.bind(1, raw(id));
+    if (!query.step()) throw NotFound("forest " + std::to_string(raw(id)));
 }
 
 void ForestStore::require_forest(ForestId id) {

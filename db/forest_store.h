@@ -96,6 +96,12 @@ class ForestStore {
     StoredForest get_settings(ForestId id);
     int count_points(ForestId id);
     bool exists(ForestId id);
+    // Inside a write transaction: the forest stays as it is (no other transaction writes
+    // it, its points, bases, zones or plans' snapshots) until this one ends; NotFound
+    // when there is no such forest. The first call of every write transaction that
+    // checks the forest before it writes. PostgreSQL: a row lock (FOR UPDATE) on the
+    // forest; SQLite: only the check, BEGIN IMMEDIATE already makes the writer alone.
+    void lock(ForestId id);
     // Forests in id order, after cursor (an id), at most limit of them.
     Page<ForestSummary> list(int limit, std::optional<std::int64_t> cursor);
     void patch(ForestId id, const ForestPatch& patch);

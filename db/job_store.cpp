@@ -4,6 +4,7 @@
 #include <string>
 
 #include "db/snapshots.h"
+#include "db/store_sql.h"
 
 namespace lookout::db {
 namespace {
@@ -83,26 +84,42 @@ bool is_terminal(JobStatus status) {
     return status == JobStatus::succeeded || status == JobStatus::failed || status == JobStatus::cancelled;
 }
 
+namespace {
+
+// An earlier job of forest with this idempotency key: its id, or Conflict when it asked
+// for something else than job.
+std::optional<JobId> same_request(Connection& connection, const NewJob& job) {
+    Statement existing(connection,
+                       "SELECT id, algorithm, options_json, seed FROM plans "
+                       "WHERE forest_id = ? AND idempotency_key = ?");
+    existing.bind(1, raw(job.forest_id)).bind(2, *job.idempotency_key);
+    if (!existing.step()) return std::nullopt;
+    const bool same = existing.column_text(1) == job.algorithm && existing.column_text(2) == job.options_json &&
+                      static_cast<std::uint64_t>(existing.column_int64(3)) == job.seed;
+    if (!same)
+        throw Conflict("Idempotency-Key '" + *job.idempotency_key +
+                       "' was already used for a different plan request of this forest");
+    return JobId{existing.column_int64(0)};
+}
+
+}  // namespace
+
 CreatedJob JobStore::create(const NewJob& job) {
     Transaction transaction(connection_);
-    if (job.idempotency_key) {
-        Statement existing(connection_,
-                           "SELECT id, algorithm, options_json, seed FROM plans "
-                           "WHERE forest_id = ? AND idempotency_key = ?");
-        existing.bind(1, raw(job.forest_id)).bind(2, *job.idempotency_key);
-        if (existing.step()) {
-            const bool same = existing.column_text(1) == job.algorithm && existing.column_text(2) == job.options_json &&
-                              static_cast<std::uint64_t>(existing.column_int64(3)) == job.seed;
-            if (!same)
-                throw Conflict("Idempotency-Key '" + *job.idempotency_key +
-                               "' was already used for a different plan request of this forest");
-            return {JobId{existing.column_int64(0)}, false};
-        }
-    }
+    // The forest row lock orders the plan requests of one forest across replicas: the
+    // snapshot lookup and the idempotency check below see every earlier commit.
+    ForestStore(connection_).lock(job.forest_id);
+    if (job.idempotency_key)
+        if (const auto earlier = same_request(connection_, job)) return {*earlier, false};
     const std::int64_t snapshot = store_snapshot(connection_, job.forest_id, job.forest_json);
+    // ON CONFLICT keeps a key unique even for a writer that skipped the lock above; the
+    // transaction is then rolled back (with any snapshot it inserted) and the winner's
+    // job returned.
     Statement insert(connection_,
-                     "INSERT INTO plans (forest_id, status, algorithm, options_json, seed, snapshot_id, "
-                     "idempotency_key, generations, created_at) VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+                     expand_sql(connection_,
+                                "INSERT INTO plans (forest_id, status, algorithm, options_json, seed, snapshot_id, "
+                                "idempotency_key, generations, created_at) VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, {now}) "
+                                "ON CONFLICT (forest_id, idempotency_key) DO NOTHING RETURNING id"));
     insert.bind(1, raw(job.forest_id))
         .bind(2, job.algorithm)
         .bind(3, job.options_json)
@@ -110,10 +127,15 @@ CreatedJob JobStore::create(const NewJob& job) {
         .bind(5, snapshot)
         .bind(6, job.idempotency_key)
         .bind(7, job.generations);
-    insert.run();
-    const auto id = JobId{connection_.last_insert_rowid()};
+    const auto id = returned_id(insert);
+    if (!id) {
+        if (const auto earlier = same_request(connection_, job)) return {*earlier, false};
+        throw Conflict("plan request with Idempotency-Key '" + job.idempotency_key.value_or("") +
+                       "' collided with another that is gone again; send it again");
+    }
+    notify(connection_, kJobsChannel);
     transaction.commit();
-    return {id, true};
+    return {JobId{*id}, true};
 }
 
 Job JobStore::get(JobId id, bool with_snapshot) {
@@ -131,10 +153,11 @@ std::optional<JobId> JobStore::find_by_idempotency_key(ForestId forest, std::str
 }
 
 Page<Job> JobStore::list(const JobFilter& filter) {
-    // NULL parameters switch a filter off, so one prepared statement serves every mix.
+    // NULL parameters switch a filter off, so one prepared statement serves every mix (the
+    // casts give PostgreSQL the parameters' types, which a bare "? IS NULL" leaves open).
     Statement query(connection_, "SELECT " + std::string(kJobColumns) +
-                                     " FROM plans WHERE id > ?1 AND (?2 IS NULL OR forest_id = ?2) "
-                                     "AND (?3 IS NULL OR status = ?3) ORDER BY id LIMIT ?4");
+                                     " FROM plans WHERE id > ?1 AND (CAST(?2 AS BIGINT) IS NULL OR forest_id = ?2) "
+                                     "AND (CAST(?3 AS TEXT) IS NULL OR status = ?3) ORDER BY id LIMIT ?4");
     query.bind(1, filter.cursor.value_or(0));
     if (filter.forest_id)
         query.bind(2, raw(*filter.forest_id));
@@ -162,129 +185,6 @@ int JobStore::count_queued() {
     return query.column_int(0);
 }
 
-std::optional<Job> JobStore::claim_next(std::string_view owner, std::int64_t lease_until_ms) {
-    Transaction transaction(connection_);
-    Statement oldest(connection_, "SELECT id FROM plans WHERE status = 'queued' ORDER BY id LIMIT 1");
-    if (!oldest.step()) return std::nullopt;
-    const auto id = JobId{oldest.column_int64(0)};
-    Statement claim(connection_,
-                    "UPDATE plans SET status = 'running', started_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), attempts = attempts + 1, lease_owner = ?, lease_until_ms = ?, generation = 0, best_km = NULL, "
-                    "percent = 0 WHERE id = ? AND status = 'queued'");
-    claim.bind(1, owner).bind(2, lease_until_ms).bind(3, raw(id)).run();
-    // BEGIN IMMEDIATE already excludes other writers; the change count is the contract
-    // that keeps the claim exclusive even if that ever changes.
-    if (connection_.changes() != 1) return std::nullopt;
-    auto job = get(id);
-    transaction.commit();
-    return job;
-}
-
-void JobStore::record_progress(JobId id, const JobProgress& progress, std::int64_t lease_until_ms) {
-    Statement update(connection_,
-                     "UPDATE plans SET generation = ?, generations = ?, best_km = ?, percent = ?, lower_bound_km = ?, "
-                     "lease_until_ms = ? WHERE id = ? AND status = 'running'");
-    update.bind(1, progress.generation)
-        .bind(2, progress.generations)
-        .bind(3, progress.best_km)
-        .bind(4, progress.percent)
-        .bind(5, progress.lower_bound_km)
-        .bind(6, lease_until_ms)
-        .bind(7, raw(id))
-        .run();
-}
-
-bool JobStore::finish(JobId id, const JobOutcome& outcome) {
-    Transaction transaction(connection_);
-    Statement update(connection_,
-                     "UPDATE plans SET status = ?, result_json = ?, partial = ?, generation = ?, generations = ?, "
-                     "best_km = ?, percent = ?, lower_bound_km = ?, finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), "
-                     "lease_owner = NULL, lease_until_ms = NULL WHERE id = ? AND status = 'running'");
-    update.bind(1, to_string(outcome.status))
-        .bind(2, outcome.result_json)
-        .bind(3, outcome.partial ? 1 : 0)
-        .bind(4, outcome.progress.generation)
-        .bind(5, outcome.progress.generations)
-        .bind(6, outcome.progress.best_km)
-        .bind(7, outcome.progress.percent)
-        .bind(8, outcome.progress.lower_bound_km)
-        .bind(9, raw(id))
-        .run();
-    if (connection_.changes() != 1) return false;
-
-    // A re-run after a crash may find rows of an earlier attempt that never committed
-    // its job row; clearing them keeps the primary keys unique.
-    Statement clear_convergence(connection_, "DELETE FROM convergence WHERE plan_id = ?");
-    clear_convergence.bind(1, raw(id)).run();
-
-    Statement point(connection_, "INSERT INTO convergence (plan_id, generation, best_km) VALUES (?, ?, ?)");
-    for (std::size_t i = 0; i < outcome.best_km_per_generation.size(); ++i) {
-        point.reset();
-        point.bind(1, raw(id)).bind(2, static_cast<std::int64_t>(i + 1)).bind(3, outcome.best_km_per_generation[i]);
-        point.run();
-    }
-    transaction.commit();
-    return true;
-}
-
-void JobStore::fail(JobId id, std::string_view error) {
-    Statement update(connection_,
-                     "UPDATE plans SET status = 'failed', error = ?, finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), lease_owner = NULL, lease_until_ms = NULL WHERE id = ? AND status = 'running'");
-    update.bind(1, error).bind(2, raw(id)).run();
-}
-
-void JobStore::release(JobId id) {
-    Statement update(connection_,
-                     "UPDATE plans SET status = 'queued', started_at = NULL, attempts = max(attempts - 1, 0), "
-                     "lease_owner = NULL, lease_until_ms = NULL, generation = 0, best_km = NULL, percent = 0 "
-                     "WHERE id = ? AND status = 'running'");
-    update.bind(1, raw(id)).run();
-}
-
-CancelResult JobStore::cancel(JobId id) {
-    Transaction transaction(connection_);
-    Statement queued(connection_,
-                     "UPDATE plans SET status = 'cancelled', cancel_requested = 1, finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ? AND status = 'queued'");
-    queued.bind(1, raw(id)).run();
-    if (connection_.changes() == 1) {
-        transaction.commit();
-        return CancelResult::cancelled;
-    }
-    Statement running(connection_, "UPDATE plans SET cancel_requested = 1 WHERE id = ? AND status = 'running'");
-    running.bind(1, raw(id)).run();
-    if (connection_.changes() == 1) {
-        transaction.commit();
-        return CancelResult::stopping;
-    }
-    Statement exists(connection_, "SELECT 1 FROM plans WHERE id = ?");
-    exists.bind(1, raw(id));
-    if (!exists.step()) throw_not_found(id);
-    return CancelResult::finished;
-}
-
-RequeueCounts JobStore::requeue_running(int max_attempts, std::int64_t expired_before_ms) {
-    Transaction transaction(connection_);
-    RequeueCounts counts;
-    const char* stale = " WHERE status = 'running' AND (lease_until_ms IS NULL OR lease_until_ms < ?1)";
-    Statement cancelled(connection_, std::string("UPDATE plans SET status = 'cancelled', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), lease_owner = NULL, lease_until_ms = NULL") +
-                                         stale + " AND cancel_requested = 1");
-    cancelled.bind(1, expired_before_ms).run();
-    counts.cancelled = connection_.changes();
-    Statement failed(connection_,
-                     std::string("UPDATE plans SET status = 'failed', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), lease_owner = NULL, lease_until_ms = NULL, error = 'the server stopped during ' || "
-                                 "attempts || ' attempts at this plan; giving up'") +
-                         stale + " AND attempts >= ?2");
-    failed.bind(1, expired_before_ms).bind(2, max_attempts).run();
-    counts.failed = connection_.changes();
-    Statement requeued(connection_, std::string("UPDATE plans SET status = 'queued', started_at = NULL, "
-                                                "lease_owner = NULL, lease_until_ms = NULL, generation = 0, "
-                                                "best_km = NULL, percent = 0") +
-                                        stale);
-    requeued.bind(1, expired_before_ms).run();
-    counts.requeued = connection_.changes();
-    transaction.commit();
-    return counts;
-}
-
 int JobStore::prune_finished(int keep, std::optional<ForestId> forest) {
     Transaction transaction(connection_);
     std::vector<ForestId> forests;
@@ -303,7 +203,14 @@ int JobStore::prune_finished(int keep, std::optional<ForestId> forest) {
                      "AND id NOT IN (SELECT id FROM plans WHERE forest_id = ?1 "
                      "AND status IN ('succeeded', 'failed', 'cancelled') ORDER BY id DESC LIMIT ?2)");
     int removed = 0;
+    ForestStore forest_rows(connection_);
     for (const auto id : forests) {
+        // A plan asked meanwhile must not pick a snapshot that this deletes as unused.
+        try {
+            forest_rows.lock(id);
+        } catch (const NotFound&) {
+            continue;  // deleted meanwhile, with its plans
+        }
         remove.reset();
         remove.bind(1, raw(id)).bind(2, keep).run();
         removed += connection_.changes();
@@ -311,6 +218,30 @@ int JobStore::prune_finished(int keep, std::optional<ForestId> forest) {
     }
     transaction.commit();
     return removed;
+}
+
+CancelResult JobStore::cancel(JobId id) {
+    Transaction transaction(connection_);
+    Statement queued(connection_, expand_sql(connection_,
+                                             "UPDATE plans SET status = 'cancelled', cancel_requested = 1, "
+                                             "finished_at = {now} WHERE id = ? AND status = 'queued'"));
+    queued.bind(1, raw(id)).run();
+    if (connection_.changes() == 1) {
+        transaction.commit();
+        return CancelResult::cancelled;
+    }
+    Statement running(connection_, "UPDATE plans SET cancel_requested = 1 WHERE id = ? AND status = 'running'");
+    running.bind(1, raw(id)).run();
+    if (connection_.changes() == 1) {
+        // The replica running it may be another machine: it listens on this channel.
+        notify(connection_, kCancelChannel, std::to_string(raw(id)));
+        transaction.commit();
+        return CancelResult::stopping;
+    }
+    Statement exists(connection_, "SELECT 1 FROM plans WHERE id = ?");
+    exists.bind(1, raw(id));
+    if (!exists.step()) throw_not_found(id);
+    return CancelResult::finished;
 }
 
 std::vector<double> JobStore::convergence(JobId id) {

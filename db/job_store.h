@@ -1,6 +1,7 @@
 #pragma once
 // Plan jobs and their convergence: the durable queue the workers claim from.
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,6 +13,12 @@
 #include "db/sqlite.h"
 
 namespace lookout::db {
+
+// Notification channels (PostgreSQL LISTEN/NOTIFY; SQLite sends none). kJobsChannel: a
+// job became claimable (created, released, re-queued); empty payload. kCancelChannel:
+// a client cancelled a running job; the payload is its id in decimal.
+inline constexpr std::string_view kJobsChannel = "lookout_jobs";
+inline constexpr std::string_view kCancelChannel = "lookout_cancel";
 
 enum class JobStatus { queued, running, succeeded, failed, cancelled };
 
@@ -90,11 +97,11 @@ enum class CancelResult {
     finished,   // it had already ended; nothing changed
 };
 
-// What requeue_running() did at startup.
+// What requeue_running() or requeue_expired() did.
 struct RequeueCounts {
     int requeued = 0;
     int failed = 0;     // out of attempts
-    int cancelled = 0;  // a cancel was asked before the process died
+    int cancelled = 0;  // a cancel was asked before the worker went away
 };
 
 // Reads and writes through one Connection (so one thread). Writes run in their own
@@ -103,9 +110,11 @@ class JobStore {
   public:
     explicit JobStore(Connection& connection) : connection_(connection) {}
 
-    // Inserts a queued job. With an idempotency key already used for this forest it
-    // returns that job instead (created = false); Conflict when the earlier request
-    // asked for something else.
+    // Inserts a queued job and tells the workers (kJobsChannel). With an idempotency key
+    // already used for this forest it returns that job instead (created = false), also
+    // when the same key reaches several replicas at once: exactly one job is made.
+    // Conflict when the earlier request asked for something else; NotFound without the
+    // forest.
     CreatedJob create(const NewJob& job);
     // The job; with_snapshot = false leaves forest_json empty (it is the largest column and
     // only the worker and the GeoJSON views need it).
@@ -115,25 +124,44 @@ class JobStore {
     // Jobs in id order (oldest first) after filter.cursor, at most filter.limit.
     Page<Job> list(const JobFilter& filter);
     int count_queued();
-
-    // Claims the oldest queued job for owner (BEGIN IMMEDIATE, and only a change count
-    // of 1 counts), starting its attempt and its lease. nullopt when none is queued.
-    std::optional<Job> claim_next(std::string_view owner, std::int64_t lease_until_ms);
-    // Stores progress and renews the lease, if the job is still running.
-    void record_progress(JobId id, const JobProgress& progress, std::int64_t lease_until_ms);
-    // Stores the result and convergence, and ends the job; false (nothing
-    // written) when the job is no longer running.
-    bool finish(JobId id, const JobOutcome& outcome);
-    // Ends a running job as failed with a reason.
-    void fail(JobId id, std::string_view error);
-    // Puts a running job back to queued without counting the attempt (graceful stop).
-    void release(JobId id);
+    // A queued job is cancelled at once; a running one is marked cancel_requested and its
+    // owner told (kCancelChannel), which stops it and keeps its best-so-far plan.
     CancelResult cancel(JobId id);
 
-    // At startup: every job left running by a dead process goes back to queued (same
-    // seed, so the same result), or to failed once it used max_attempts, or to
-    // cancelled if a cancel was asked. Only leases older than expired_before_ms count.
-    RequeueCounts requeue_running(int max_attempts, std::int64_t expired_before_ms = INT64_MAX);
+    // The worker side (db/job_queue_store.cpp). owner names the process (replica) that
+    // runs the job; it holds a lease until a deadline on the DATABASE's clock, so replicas
+    // on different machines agree when it ran out. Writes about a job name their owner
+    // and change nothing (false) once the job is no longer running under that owner: a
+    // replica whose lease ran out cannot overwrite the job another one claimed since.
+
+    // Claims the oldest queued job for owner, starting its attempt and a lease of `lease`
+    // from now. nullopt when none is queued. Exclusive across connections and replicas
+    // (SQLite: BEGIN IMMEDIATE; PostgreSQL: FOR UPDATE SKIP LOCKED, so claimers never
+    // wait for each other).
+    std::optional<Job> claim_next(std::string_view owner, std::chrono::milliseconds lease);
+    // Stores progress and renews the lease to `lease` from now.
+    bool record_progress(JobId id, std::string_view owner, const JobProgress& progress,
+                         std::chrono::milliseconds lease);
+    // Stores the result and convergence, and ends the job, in one transaction.
+    bool finish(JobId id, std::string_view owner, const JobOutcome& outcome);
+    // Ends the job as failed with a reason.
+    bool fail(JobId id, std::string_view owner, std::string_view error);
+    // Puts the job back to queued without counting the attempt (graceful stop).
+    bool release(JobId id, std::string_view owner);
+    // Renews the lease of every job owner runs to `lease` from now; how many.
+    int renew_leases(std::string_view owner, std::chrono::milliseconds lease);
+    // The jobs owner runs that a client cancelled since (cancel() returned stopping), in
+    // id order: the fallback when a cancel notification was missed.
+    std::vector<JobId> cancel_requested(std::string_view owner);
+
+    // Jobs whose worker went away go back to queued (same seed, so the same result), or
+    // to failed with the reason once they used max_attempts, or to cancelled when a
+    // cancel was asked. requeue_running takes every running job: only right where one
+    // process serves the database (SQLite at startup). requeue_expired takes only those
+    // whose lease ran out by the database's clock (PostgreSQL: startup and every
+    // replica's periodic sweep).
+    RequeueCounts requeue_running(int max_attempts);
+    RequeueCounts requeue_expired(int max_attempts);
 
     // Retention: deletes the finished (succeeded, failed, cancelled) plans of forest
     // beyond the keep newest, with their convergence and any snapshot no plan
@@ -143,6 +171,8 @@ class JobStore {
     std::vector<double> convergence(JobId id);
 
   private:
+    RequeueCounts requeue(int max_attempts, bool only_expired);
+
     Connection& connection_;
 };
 

@@ -25,12 +25,6 @@ constexpr std::chrono::milliseconds kMaxRetry{2000};
 // A shutdown still gives the write that puts a job back to queued this long.
 constexpr std::chrono::milliseconds kReleaseWindow{2000};
 
-std::int64_t lease_until_ms(std::chrono::milliseconds lease) {
-    const auto now = std::chrono::duration_cast<std::chrono::milliseconds>(
-        std::chrono::system_clock::now().time_since_epoch());
-    return (now + lease).count();
-}
-
 // What a failed job shows its client: our own messages about the request, never the
 // text of an unexpected exception (that goes to the log).
 std::string public_reason(const std::exception& error) {
@@ -175,7 +169,7 @@ void JobQueue::work(std::stop_token stop) {
         std::optional<db::Job> job;
         try {
             // BEGIN IMMEDIATE may wait out another writer's busy timeout: outside mutex_.
-            job = store.claim_next(options_.owner, lease_until_ms(options_.lease));
+            job = store.claim_next(options_.owner, options_.lease);
         } catch (const std::exception& e) {
             spdlog::error("worker cannot claim a plan: {}", e.what());
             idle = true;
@@ -213,7 +207,7 @@ void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& 
         if (now - last_write < options_.progress_interval) return;
         last_write = now;
         try {
-            store.record_progress(job.id, to_job_progress(progress), lease_until_ms(options_.lease));
+            store.record_progress(job.id, options_.owner, to_job_progress(progress), options_.lease);
         } catch (const std::exception& e) {
             // Progress is advisory; a busy database must not end the run.
             spdlog::warn("plan {}: progress not stored: {}", id, e.what());
@@ -269,18 +263,20 @@ void JobQueue::settle(db::JobStore& store, const db::Job& job, const RunningJob&
             case Ending::finish:
                 // A cancel that came while the result was being written still counts.
                 outcome.status = cancelled_by_client(running) ? db::JobStatus::cancelled : db::JobStatus::succeeded;
-                if (!store.finish(job.id, outcome))
+                if (!store.finish(job.id, options_.owner, outcome))
                     spdlog::warn("plan {} was no longer running when it finished; result dropped", id);
                 else if (attempt > 1)
                     spdlog::info("plan {}: result stored at attempt {}, {:.1f} s after the first", id, attempt,
                                  std::chrono::duration<double>(Clock::now() - started).count());
                 break;
             case Ending::fail:
-                store.fail(job.id, reason);
+                store.fail(job.id, options_.owner, reason);
                 break;
             case Ending::release:
-                store.release(job.id);
-                spdlog::info("plan {} queued again", id);
+                if (store.release(job.id, options_.owner))
+                    spdlog::info("plan {} queued again", id);
+                else
+                    spdlog::warn("plan {} was no longer running under this process; left as it is", id);
                 break;
             }
             return;

@@ -45,11 +45,11 @@ NewJob new_job(ForestId forest, const std::string& forest_json) {
 }
 
 void finish(JobStore& jobs, JobId id) {
-    ASSERT_TRUE(jobs.claim_next("me", 1000));
+    ASSERT_TRUE(jobs.claim_next("me", std::chrono::milliseconds{1000}));
     JobOutcome outcome;
     outcome.result_json = "{}";
     outcome.best_km_per_generation = {3.0};
-    ASSERT_TRUE(jobs.finish(id, outcome));
+    ASSERT_TRUE(jobs.finish(id, "me", outcome));
 }
 
 class IdsTest : public ::testing::Test {
@@ -257,12 +257,12 @@ TEST(MigrationFromVersion4, DropsRoutesAndKeepsPlans) {
     JobStore jobs(connection);
     EXPECT_EQ(jobs.get(JobId{1}).result_json, R"({"total_km":3})");
     EXPECT_EQ(jobs.convergence(JobId{1}), std::vector<double>{3.5});
-    const auto job = jobs.claim_next("me", 1000);
+    const auto job = jobs.claim_next("me", std::chrono::milliseconds{1000});
     ASSERT_TRUE(job);
     JobOutcome outcome;
     outcome.result_json = R"({"total_km":4})";
     outcome.best_km_per_generation = {4.0};
-    EXPECT_TRUE(jobs.finish(job->id, outcome));
+    EXPECT_TRUE(jobs.finish(job->id, "me", outcome));
     EXPECT_EQ(jobs.get(job->id).result_json, R"({"total_km":4})");
 }
 

@@ -1,0 +1,170 @@
+// JobStore's worker side: claims, leases, progress and the end of a run. Lease deadlines
+// are Unix milliseconds on the database's clock ({now_ms}), never the caller's.
+
+#include <string>
+
+#include "db/job_store.h"
+#include "db/store_sql.h"
+
+namespace lookout::db {
+namespace {
+
+// Clears what a run left behind when its job goes back to the queue.
+constexpr std::string_view kBackToQueue =
+    "status = 'queued', started_at = NULL, lease_owner = NULL, lease_until_ms = NULL, generation = 0, "
+    "best_km = NULL, percent = 0";
+
+std::int64_t millis(std::chrono::milliseconds lease) { return lease.count(); }
+
+}  // namespace
+
+std::optional<Job> JobStore::claim_next(std::string_view owner, std::chrono::milliseconds lease) {
+    Transaction transaction(connection_);
+    // One statement picks and claims: on PostgreSQL the row lock is taken while picking,
+    // and rows other claimers hold are skipped rather than waited for.
+    std::optional<std::int64_t> claimed;
+    {
+        Statement claim(connection_,
+                        expand_sql(connection_,
+                                   "UPDATE plans SET status = 'running', started_at = {now}, attempts = attempts + 1, "
+                                   "lease_owner = ?, lease_until_ms = {now_ms} + CAST(? AS BIGINT), generation = 0, "
+                                   "best_km = NULL, percent = 0 WHERE status = 'queued' AND id = "
+                                   "(SELECT id FROM plans WHERE status = 'queued' ORDER BY id LIMIT 1{skip_locked}) "
+                                   "RETURNING id"));
+        claim.bind(1, owner).bind(2, millis(lease));
+        claimed = returned_id(claim);
+    }
+    if (!claimed) return std::nullopt;
+    auto job = get(JobId{*claimed});
+    transaction.commit();
+    return job;
+}
+
+bool JobStore::record_progress(JobId id, std::string_view owner, const JobProgress& progress,
+                               std::chrono::milliseconds lease) {
+    Statement update(connection_,
+                     expand_sql(connection_,
+                                "UPDATE plans SET generation = ?, generations = ?, best_km = ?, percent = ?, "
+                                "lower_bound_km = ?, lease_until_ms = {now_ms} + CAST(? AS BIGINT) "
+                                "WHERE id = ? AND status = 'running' AND lease_owner = ?"));
+    update.bind(1, progress.generation)
+        .bind(2, progress.generations)
+        .bind(3, progress.best_km)
+        .bind(4, progress.percent)
+        .bind(5, progress.lower_bound_km)
+        .bind(6, millis(lease))
+        .bind(7, raw(id))
+        .bind(8, owner)
+        .run();
+    return connection_.changes() == 1;
+}
+
+bool JobStore::finish(JobId id, std::string_view owner, const JobOutcome& outcome) {
+    Transaction transaction(connection_);
+    Statement update(connection_,
+                     expand_sql(connection_,
+                                "UPDATE plans SET status = ?, result_json = ?, partial = ?, generation = ?, "
+                                "generations = ?, best_km = ?, percent = ?, lower_bound_km = ?, finished_at = {now}, "
+                                "lease_owner = NULL, lease_until_ms = NULL "
+                                "WHERE id = ? AND status = 'running' AND lease_owner = ?"));
+    update.bind(1, to_string(outcome.status))
+        .bind(2, outcome.result_json)
+        .bind(3, outcome.partial ? 1 : 0)
+        .bind(4, outcome.progress.generation)
+        .bind(5, outcome.progress.generations)
+        .bind(6, outcome.progress.best_km)
+        .bind(7, outcome.progress.percent)
+        .bind(8, outcome.progress.lower_bound_km)
+        .bind(9, raw(id))
+        .bind(10, owner)
+        .run();
+    if (connection_.changes() != 1) return false;
+
+    // A re-run after a crash may find rows of an earlier attempt that never committed
+    // its job row; clearing them keeps the primary keys unique.
+    Statement clear_convergence(connection_, "DELETE FROM convergence WHERE plan_id = ?");
+    clear_convergence.bind(1, raw(id)).run();
+
+    Statement point(connection_, "INSERT INTO convergence (plan_id, generation, best_km) VALUES (?, ?, ?)");
+    for (std::size_t i = 0; i < outcome.best_km_per_generation.size(); ++i) {
+        point.reset();
+        point.bind(1, raw(id)).bind(2, static_cast<std::int64_t>(i + 1)).bind(3, outcome.best_km_per_generation[i]);
+        point.run();
+    }
+    transaction.commit();
+    return true;
+}
+
+bool JobStore::fail(JobId id, std::string_view owner, std::string_view error) {
+    Statement update(connection_, expand_sql(connection_,
+                                             "UPDATE plans SET status = 'failed', error = ?, finished_at = {now}, "
+                                             "lease_owner = NULL, lease_until_ms = NULL "
+                                             "WHERE id = ? AND status = 'running' AND lease_owner = ?"));
+    update.bind(1, error).bind(2, raw(id)).bind(3, owner).run();
+    return connection_.changes() == 1;
+}
+
+bool JobStore::release(JobId id, std::string_view owner) {
+    Transaction transaction(connection_);
+    Statement update(connection_, "UPDATE plans SET " + std::string(kBackToQueue) +
+                                      ", attempts = CASE WHEN attempts > 0 THEN attempts - 1 ELSE 0 END "
+                                      "WHERE id = ? AND status = 'running' AND lease_owner = ?");
+    update.bind(1, raw(id)).bind(2, owner).run();
+    if (connection_.changes() != 1) return false;
+    notify(connection_, kJobsChannel);
+    transaction.commit();
+    return true;
+}
+
+int JobStore::renew_leases(std::string_view owner, std::chrono::milliseconds lease) {
+    Statement update(connection_, expand_sql(connection_,
+                                             "UPDATE plans SET lease_until_ms = {now_ms} + CAST(? AS BIGINT) "
+                                             "WHERE status = 'running' AND lease_owner = ?"));
+    update.bind(1, millis(lease)).bind(2, owner).run();
+    return connection_.changes();
+}
+
+std::vector<JobId> JobStore::cancel_requested(std::string_view owner) {
+    Statement query(connection_,
+                    "SELECT id FROM plans WHERE status = 'running' AND lease_owner = ? AND cancel_requested = 1 "
+                    "ORDER BY id");
+    query.bind(1, owner);
+    std::vector<JobId> ids;
+    while (query.step()) ids.push_back(JobId{query.column_int64(0)});
+    return ids;
+}
+
+RequeueCounts JobStore::requeue_running(int max_attempts) { return requeue(max_attempts, false); }
+
+RequeueCounts JobStore::requeue_expired(int max_attempts) { return requeue(max_attempts, true); }
+
+RequeueCounts JobStore::requeue(int max_attempts, bool only_expired) {
+    Transaction transaction(connection_);
+    RequeueCounts counts;
+    // A running row without a deadline predates leases: nobody can be renewing it.
+    const std::string orphaned =
+        only_expired ? expand_sql(connection_,
+                                  " WHERE status = 'running' AND (lease_until_ms IS NULL OR lease_until_ms < {now_ms})")
+                     : std::string(" WHERE status = 'running'");
+    Statement cancelled(connection_, expand_sql(connection_, "UPDATE plans SET status = 'cancelled', finished_at = "
+                                                             "{now}, lease_owner = NULL, lease_until_ms = NULL") +
+                                         orphaned + " AND cancel_requested = 1");
+    cancelled.run();
+    counts.cancelled = connection_.changes();
+    Statement failed(connection_,
+                     expand_sql(connection_,
+                                "UPDATE plans SET status = 'failed', finished_at = {now}, lease_owner = NULL, "
+                                "lease_until_ms = NULL, error = 'the server running this plan stopped during ' || "
+                                "attempts || ' attempts at it; giving up'") +
+                         orphaned + " AND attempts >= CAST(? AS INTEGER)");
+    failed.bind(1, max_attempts).run();
+    counts.failed = connection_.changes();
+    Statement requeued(connection_, "UPDATE plans SET " + std::string(kBackToQueue) + orphaned);
+    requeued.run();
+    counts.requeued = connection_.changes();
+    if (counts.requeued > 0) notify(connection_, kJobsChannel);
+    transaction.commit();
+    return counts;
+}
+
+}  // namespace lookout::db

@@ -1,0 +1,70 @@
+#include "db/store_sql.h"
+
+#include <array>
+
+namespace lookout::db {
+namespace {
+
+struct Token {
+    std::string_view name;
+    std::string_view sqlite;
+    std::string_view postgresql;
+};
+
+constexpr std::array<Token, 4> kTokens{{
+    {"{now}", "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')",
+     "to_char(clock_timestamp() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')"},
+    {"{now_ms}", "CAST((julianday('now') - 2440587.5) * 86400000 AS INTEGER)",
+     "(extract(epoch from clock_timestamp()) * 1000)::bigint"},
+    {"{skip_locked}", "", " FOR UPDATE SKIP LOCKED"},
+    {"{for_update}", "", " FOR UPDATE"},
+}};
+
+// Until the PostgreSQL backend lands every connection is a SQLite one.
+bool on_postgres(const Connection&) { return false; }
+
+}  // namespace
+
+std::string expand_sql(const Connection& connection, std::string_view sql) {
+    const bool postgres = on_postgres(connection);
+    std::string out;
+    out.reserve(sql.size() + 64);
+    std::size_t at = 0;
+    while (at < sql.size()) {
+        const std::size_t open = sql.find('{', at);
+        if (open == std::string_view::npos) break;
+        out.append(sql.substr(at, open - at));
+        bool replaced = false;
+        for (const auto& token : kTokens) {
+            if (sql.substr(open, token.name.size()) == token.name) {
+                out.append(postgres ? token.postgresql : token.sqlite);
+                at = open + token.name.size();
+                replaced = true;
+                break;
+            }
+        }
+        if (!replaced) {
+            out.push_back('{');
+            at = open + 1;
+        }
+    }
+    out.append(sql.substr(std::min(at, sql.size())));
+    return out;
+}
+
+void notify(Connection& connection, std::string_view channel, std::string_view payload) {
+    if (!on_postgres(connection)) return;
+    Statement send(connection, "SELECT pg_notify(CAST(? AS TEXT), CAST(? AS TEXT))");
+    send.bind(1, channel).bind(2, payload).run();
+}
+
+std::optional<std::int64_t> returned_id(Statement& statement) {
+    if (!statement.step()) return std::nullopt;
+    const std::int64_t id = statement.column_int64(0);
+    // Stepping to the end completes the statement, as a COMMIT after it requires.
+    while (statement.step()) {
+    }
+    return id;
+}
+
+}  // namespace lookout::db
