@@ -4,6 +4,7 @@
 #include <string>
 
 #include "db/forest_store.h"
+#include "db/store_sql.h"
 
 namespace lookout::db {
 namespace {
@@ -26,16 +27,15 @@ Statement& bind_base(Statement& statement, int first, const solver::Base& base) 
 }  // namespace
 
 BaseId ForestStore::insert_base(ForestId forest, const solver::Base& base, std::optional<std::size_t> index) {
-    Statement insert(connection_, "INSERT INTO bases (forest_id, name, x, y, uavs) VALUES (?, ?, ?, ?, ?)");
+    Statement insert(connection_, "INSERT INTO bases (forest_id, name, x, y, uavs) VALUES (?, ?, ?, ?, ?) RETURNING id");
     insert.bind(1, raw(forest));
     bind_base(insert, 2, base);
     try {
-        insert.run();
+        return BaseId{*returned_id(insert)};
     } catch (const Conflict&) {
         throw DuplicateName("forest " + std::to_string(raw(forest)) + " already has a base named '" + base.name + "'",
                             DuplicateName::Kind::base, base.name, index);
     }
-    return BaseId{connection_.last_insert_rowid()};
 }
 
 void ForestStore::insert_corners(ZoneId zone, const std::vector<solver::Coord>& ring) {
@@ -47,16 +47,17 @@ void ForestStore::insert_corners(ZoneId zone, const std::vector<solver::Coord>& 
 }
 
 ZoneId ForestStore::insert_zone(ForestId forest, const solver::Zone& zone, std::optional<std::size_t> index) {
-    Statement insert(connection_, "INSERT INTO zones (forest_id, name) VALUES (?, ?)");
+    Statement insert(connection_, "INSERT INTO zones (forest_id, name) VALUES (?, ?) RETURNING id");
     insert.bind(1, raw(forest)).bind(2, zone.name);
+    std::optional<std::int64_t> inserted;
     try {
-        insert.run();
+        inserted = returned_id(insert);
     } catch (const Conflict&) {
         throw DuplicateName(
             "forest " + std::to_string(raw(forest)) + " already has a no-fly zone named '" + zone.name + "'",
             DuplicateName::Kind::zone, zone.name, index);
     }
-    const ZoneId id{connection_.last_insert_rowid()};
+    const ZoneId id{*inserted};
     insert_corners(id, zone.ring);
     return id;
 }

@@ -44,11 +44,10 @@ solver::GeoReference geo_from(const Statement& query, int first) {
 
 ForestId ForestStore::create(const solver::Forest& forest) {
     Transaction transaction(connection_);
-    Statement insert(connection_,
+    Statement insert(connection_, expand_sql(connection_,
                      "INSERT INTO forests (name, crs, rounds, max_leg_km, max_sortie_km, speed_kmh, turnaround_min, "
                      "round_minutes, crs_name, crs_unit_km, origin_lon, origin_lat, created_at, updated_at) "
-                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                     "strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
+                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, {now}, {now}) RETURNING id"));
     insert.bind(1, forest.name)
         .bind(2, solver::to_string(forest.crs))
         .bind(3, forest.rounds)
@@ -58,8 +57,7 @@ ForestId ForestStore::create(const solver::Forest& forest) {
         .bind(7, forest.uav.turnaround_min)
         .bind(8, forest.round_minutes);
     bind_geo(insert, 9, forest.geo);
-    insert.run();
-    const auto id = ForestId{connection_.last_insert_rowid()};
+    const auto id = ForestId{*returned_id(insert)};
     for (std::size_t b = 0; b < forest.bases.size(); ++b) insert_base(id, forest.bases[b], b);
     for (std::size_t z = 0; z < forest.no_fly.size(); ++z) insert_zone(id, forest.no_fly[z], z);
 
@@ -174,7 +172,7 @@ Page<ForestSummary> ForestStore::list(int limit, std::optional<std::int64_t> cur
 }
 
 void ForestStore::touch(ForestId id) {
-    Statement update(connection_, "UPDATE forests SET updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ?");
+    Statement update(connection_, expand_sql(connection_, "UPDATE forests SET updated_at = {now} WHERE id = ?"));
     update.bind(1, raw(id));
     update.run();
     if (connection_.changes() != 1) throw NotFound("forest " + std::to_string(raw(id)));
@@ -211,7 +209,8 @@ void ForestStore::patch(ForestId id, const ForestPatch& patch) {
 
 void ForestStore::remove(ForestId id) {
     Transaction transaction(connection_);
-    require_forest(id);
+    // Locked: a plan asked on another connection now waits and then finds no forest.
+    lock(id);
     Statement active(connection_,
                      "SELECT id FROM plans WHERE forest_id = ? AND status IN ('queued', 'running') ORDER BY id LIMIT 1");
     active.bind(1, raw(id));
@@ -226,16 +225,18 @@ void ForestStore::remove(ForestId id) {
 PointId ForestStore::add_point(ForestId forest, const solver::Point& point) {
     Transaction transaction(connection_);
     touch(forest);
-    Statement insert(connection_, "INSERT INTO points (forest_id, name, level, x, y) VALUES (?, ?, ?, ?, ?)");
+    Statement insert(connection_,
+                     "INSERT INTO points (forest_id, name, level, x, y) VALUES (?, ?, ?, ?, ?) RETURNING id");
     insert.bind(1, raw(forest));
     bind_point(insert, 2, point);
+    std::optional<std::int64_t> inserted;
     try {
-        insert.run();
+        inserted = returned_id(insert);
     } catch (const Conflict&) {
         throw DuplicateName("forest " + std::to_string(raw(forest)) + " already has a point named '" + point.name + "'",
                             DuplicateName::Kind::point, point.name);
     }
-    const auto id = PointId{connection_.last_insert_rowid()};
+    const auto id = PointId{*inserted};
     transaction.commit();
     return id;
 }

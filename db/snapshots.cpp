@@ -1,5 +1,7 @@
 #include "db/snapshots.h"
 
+#include "db/store_sql.h"
+
 namespace lookout::db {
 
 std::string content_hash(std::string_view text) {
@@ -23,9 +25,10 @@ std::int64_t store_snapshot(Connection& connection, ForestId forest, std::string
                        "SELECT id FROM forest_snapshots WHERE forest_id = ? AND content_hash = ? AND forest_json = ?");
     existing.bind(1, raw(forest)).bind(2, hash).bind(3, forest_json);
     if (existing.step()) return existing.column_int64(0);
-    Statement insert(connection, "INSERT INTO forest_snapshots (forest_id, content_hash, forest_json) VALUES (?, ?, ?)");
-    insert.bind(1, raw(forest)).bind(2, hash).bind(3, forest_json).run();
-    return connection.last_insert_rowid();
+    Statement insert(connection,
+                     "INSERT INTO forest_snapshots (forest_id, content_hash, forest_json) VALUES (?, ?, ?) RETURNING id");
+    insert.bind(1, raw(forest)).bind(2, hash).bind(3, forest_json);
+    return *returned_id(insert);
 }
 
 int delete_unused_snapshots(Connection& connection, ForestId forest) {

@@ -17,6 +17,9 @@ namespace lookout::db {
 std::string content_hash(std::string_view text);
 
 // The id of the snapshot of forest with exactly this text, inserted when there is none.
+// Callers hold ForestStore::lock(forest) (JobStore::create does): two replicas storing
+// the same content then share one row. Without the lock the worst case is two equal
+// rows, each right for its plan (no unique index to fail on).
 std::int64_t store_snapshot(Connection& connection, ForestId forest, std::string_view forest_json);
 
 // Deletes the snapshots of forest that no plan references any more; the number deleted.
