@@ -8,7 +8,7 @@
 
 #include "db/forest_patch.h"
 #include "db/ids.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "solver/forest.h"
 
 namespace lookout::db {

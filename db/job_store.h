@@ -10,7 +10,7 @@
 
 #include "db/forest_store.h"
 #include "db/ids.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 
 namespace lookout::db {
 

@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "db/ids.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 
 namespace lookout::db {
 

@@ -20,8 +20,7 @@ constexpr std::array<Token, 4> kTokens{{
     {"{for_update}", "", " FOR UPDATE"},
 }};
 
-// Until the PostgreSQL backend lands every connection is a SQLite one.
-bool on_postgres(const Connection&) { return false; }
+bool on_postgres(const Connection& connection) { return connection.dialect() == Dialect::postgresql; }
 
 }  // namespace
 

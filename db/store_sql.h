@@ -3,10 +3,12 @@
 // spot: statements are written once with {tokens} that expand_sql() fills in for the
 // connection's dialect, and notify() sends what only PostgreSQL can send.
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
-#include "db/sqlite.h"
+#include "db/connection.h"
 
 namespace lookout::db {
 

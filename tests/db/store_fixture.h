@@ -9,7 +9,7 @@
 #include <string>
 
 #include "db/migrations.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "tests/support/postgres.h"
 #include "tests/support/temp_dir.h"
 
@@ -57,4 +57,4 @@ class StoreTest : public ::testing::TestWithParam<Backend> {
 
 // Runs the TEST_Ps of suite on every backend; the test names end in /sqlite or /postgresql.
 #define LOOKOUT_STORE_TEST_ON_EVERY_BACKEND(suite) \
-    INSTANTIATE_TEST_SUITE_P(Backends, suite, ::testing::Values(::lookout::db::Backend::sqlite), ::lookout::db::backend_name)
+    INSTANTIATE_TEST_SUITE_P(Backends, suite, ::testing::Values(::lookout::db::Backend::sqlite, ::lookout::db::Backend::postgresql), ::lookout::db::backend_name)
