@@ -11,9 +11,12 @@ struct Token {
     std::string_view postgresql;
 };
 
+// {now} is fixed for the whole statement on both (SQLite's 'now' is, and PostgreSQL's
+// statement_timestamp()), so a row's created_at and updated_at start equal; {now_ms}
+// is the clock at the moment, for lease deadlines.
 constexpr std::array<Token, 4> kTokens{{
     {"{now}", "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')",
-     "to_char(clock_timestamp() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')"},
+     "to_char(statement_timestamp() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')"},
     {"{now_ms}", "CAST((julianday('now') - 2440587.5) * 86400000 AS INTEGER)",
      "(extract(epoch from clock_timestamp()) * 1000)::bigint"},
     {"{skip_locked}", "", " FOR UPDATE SKIP LOCKED"},

@@ -14,7 +14,8 @@ namespace lookout::db {
 
 // Returns sql with these tokens replaced for the connection's backend:
 //   {now}          the database's current time as ISO-8601 UTC text with milliseconds
-//                  ("2026-12-15T13:39:32.123Z"), the format of every timestamp column
+//                  ("2026-12-15T13:39:32.123Z"), the format of every timestamp column;
+//                  one value for the whole statement
 //   {now_ms}       the database's current time in Unix milliseconds (a BIGINT): lease
 //                  deadlines, so that replicas on different machines agree on expiry
 //   {skip_locked}  " FOR UPDATE SKIP LOCKED" where row locks exist (PostgreSQL), empty

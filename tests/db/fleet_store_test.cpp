@@ -1,10 +1,11 @@
-// Bases, no-fly zones, the round window and the turnaround stored with their forest in a
-// real SQLite file; an old file's single base carried over by the migration.
+// Bases, no-fly zones, the round window and the turnaround stored with their forest on
+// every backend; an old SQLite file's single base carried over by the migration.
 
 #include <gtest/gtest.h>
 
 #include "db/forest_store.h"
 #include "db/migrations.h"
+#include "tests/db/store_fixture.h"
 #include "tests/support/temp_dir.h"
 
 namespace lookout::db {
@@ -27,15 +28,12 @@ int scalar(Connection& connection, const std::string& sql) {
     return query.step() ? query.column_int(0) : -1;
 }
 
-class FleetStoreTest : public ::testing::Test {
+class FleetStoreTest : public StoreTest {
   protected:
-    testing::TempDir dir_;
-    Connection connection_{dir_.file("lookout.db")};
-    ForestStore store_{connection_};
-    void SetUp() override { migrate(connection_); }
+    ForestStore store_{connection()};
 };
 
-TEST_F(FleetStoreTest, ForestRoundTripsWithBasesZonesAndWindow) {
+TEST_P(FleetStoreTest, ForestRoundTripsWithBasesZonesAndWindow) {
     const solver::Forest forest = fleet_forest();
     const ForestId id = store_.create(forest);
     const StoredForest stored = store_.get(id);
@@ -53,10 +51,10 @@ TEST_F(FleetStoreTest, ForestRoundTripsWithBasesZonesAndWindow) {
     // Deleting the forest takes its bases, zones and corners along.
     store_.remove(id);
     for (const char* table : {"bases", "zones", "zone_corners"})
-        EXPECT_EQ(scalar(connection_, std::string("SELECT count(*) FROM ") + table), 0) << table;
+        EXPECT_EQ(scalar(connection(), std::string("SELECT count(*) FROM ") + table), 0) << table;
 }
 
-TEST_F(FleetStoreTest, DuplicateBaseOrZoneNameWritesNothing) {
+TEST_P(FleetStoreTest, DuplicateBaseOrZoneNameWritesNothing) {
     solver::Forest forest = fleet_forest();
     forest.bases[1].name = "north";
     try {
@@ -76,10 +74,10 @@ TEST_F(FleetStoreTest, DuplicateBaseOrZoneNameWritesNothing) {
         EXPECT_EQ(conflict.index(), std::optional<std::size_t>{1});
     }
     for (const char* table : {"forests", "bases", "zones", "zone_corners", "points"})
-        EXPECT_EQ(scalar(connection_, std::string("SELECT count(*) FROM ") + table), 0) << table;
+        EXPECT_EQ(scalar(connection(), std::string("SELECT count(*) FROM ") + table), 0) << table;
 }
 
-TEST_F(FleetStoreTest, BasesAddUpdateRemove) {
+TEST_P(FleetStoreTest, BasesAddUpdateRemove) {
     const ForestId id = store_.create(fleet_forest());
     const BaseId east = store_.add_base(id, {"east", {60, 30}, 3});
     auto bases = store_.list_bases(id);
@@ -103,7 +101,7 @@ TEST_F(FleetStoreTest, BasesAddUpdateRemove) {
     EXPECT_THROW(store_.list_bases(ForestId{999}), NotFound);
 }
 
-TEST_F(FleetStoreTest, ZonesAddUpdateRemoveKeepRingOrder) {
+TEST_P(FleetStoreTest, ZonesAddUpdateRemoveKeepRingOrder) {
     const ForestId id = store_.create(fleet_forest());
     const std::vector<solver::Coord> ring{{5, 5}, {9, 5}, {9, 9}, {7, 11}, {5, 9}};
     const ZoneId pond = store_.add_zone(id, {"pond", ring});
@@ -111,7 +109,7 @@ TEST_F(FleetStoreTest, ZonesAddUpdateRemoveKeepRingOrder) {
     EXPECT_EQ(store_.list_zones(id).back().zone, (solver::Zone{"pond", ring}));
     store_.update_zone(id, pond, {"lake", {{5, 5}, {9, 5}, {7, 8}}});
     EXPECT_EQ(store_.get_zone(id, pond).zone, (solver::Zone{"lake", {{5, 5}, {9, 5}, {7, 8}}}));
-    EXPECT_EQ(scalar(connection_, "SELECT count(*) FROM zone_corners WHERE zone_id = " + std::to_string(raw(pond))), 3);
+    EXPECT_EQ(scalar(connection(), "SELECT count(*) FROM zone_corners WHERE zone_id = " + std::to_string(raw(pond))), 3);
     EXPECT_THROW(store_.update_zone(id, pond, {"airfield", ring}), Conflict);
     EXPECT_EQ(store_.get_zone(id, pond).zone.ring.size(), 3u);  // the refused update changed nothing
     store_.remove_zone(id, pond);
@@ -124,7 +122,7 @@ TEST_F(FleetStoreTest, ZonesAddUpdateRemoveKeepRingOrder) {
     EXPECT_THROW(store_.list_zones(ForestId{999}), NotFound);
 }
 
-TEST_F(FleetStoreTest, PatchSetsAndClearsRoundWindowAndTurnaround) {
+TEST_P(FleetStoreTest, PatchSetsAndClearsRoundWindowAndTurnaround) {
     const ForestId id = store_.create(fleet_forest());
     ForestPatch patch;
     patch.round_minutes.emplace();  // set to none: the window is cleared
@@ -142,6 +140,8 @@ TEST_F(FleetStoreTest, PatchSetsAndClearsRoundWindowAndTurnaround) {
     EXPECT_EQ(store_.get(id).forest.round_minutes, 75.0);
     EXPECT_EQ(store_.get(id).forest.uav.turnaround_min, 5.0);
 }
+
+LOOKOUT_STORE_TEST_ON_EVERY_BACKEND(FleetStoreTest);
 
 // A file written before fleets (schema 5): its forests keep their one base, as the base
 // named "base" with one UAV, and everything else keeps working.

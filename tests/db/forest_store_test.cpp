@@ -4,6 +4,7 @@
 
 #include "db/job_store.h"
 #include "db/migrations.h"
+#include "tests/db/store_fixture.h"
 #include "tests/support/temp_dir.h"
 
 namespace lookout::db {
@@ -22,21 +23,12 @@ solver::Forest small_forest() {
     return forest;
 }
 
-int count_rows(Connection& connection, const char* table) {
-    Statement query(connection, std::string("SELECT count(*) FROM ") + table);
-    query.step();
-    return query.column_int(0);
-}
-
-class ForestStoreTest : public ::testing::Test {
+class ForestStoreTest : public StoreTest {
   protected:
-    testing::TempDir dir_;
-    Connection connection_{dir_.file("lookout.db")};
-    ForestStore store_{connection_};
-    void SetUp() override { migrate(connection_); }
+    ForestStore store_{connection()};
 };
 
-TEST_F(ForestStoreTest, CreateThenGetRoundTrips) {
+TEST_P(ForestStoreTest, CreateThenGetRoundTrips) {
     const auto forest = small_forest();
     const auto id = store_.create(forest);
     const auto stored = store_.get(id);
@@ -44,9 +36,10 @@ TEST_F(ForestStoreTest, CreateThenGetRoundTrips) {
     EXPECT_EQ(stored.point_ids.size(), 3u);
     EXPECT_EQ(stored.created_at.size(), 24u);  // 2024-01-01T00:00:00.000Z
     EXPECT_EQ(stored.created_at.back(), 'Z');
+    EXPECT_EQ(stored.updated_at, stored.created_at);  // one clock reading per statement
 }
 
-TEST_F(ForestStoreTest, DuplicatePointNameWritesNothing) {
+TEST_P(ForestStoreTest, DuplicatePointNameWritesNothing) {
     auto forest = small_forest();
     forest.points.push_back({"L1", solver::Level::low, {7, 8}});
     try {
@@ -57,11 +50,11 @@ TEST_F(ForestStoreTest, DuplicatePointNameWritesNothing) {
         EXPECT_EQ(conflict.name(), "L1");
         EXPECT_EQ(conflict.index(), std::optional<std::size_t>{3});
     }
-    EXPECT_EQ(count_rows(connection_, "forests"), 0);
-    EXPECT_EQ(count_rows(connection_, "points"), 0);
+    EXPECT_EQ(count_rows("forests"), 0);
+    EXPECT_EQ(count_rows("points"), 0);
 }
 
-TEST_F(ForestStoreTest, UnknownIdsThrowNotFound) {
+TEST_P(ForestStoreTest, UnknownIdsThrowNotFound) {
     EXPECT_THROW(store_.get(ForestId{42}), NotFound);
     EXPECT_THROW(store_.patch(ForestId{42}, {.name = "x", .rounds = {}, .uav = {}, .round_minutes = {}}), NotFound);
     EXPECT_THROW(store_.remove(ForestId{42}), NotFound);
@@ -71,7 +64,7 @@ TEST_F(ForestStoreTest, UnknownIdsThrowNotFound) {
     EXPECT_THROW(store_.remove_point(id, PointId{999}), NotFound);
 }
 
-TEST_F(ForestStoreTest, ListPagesWithACursor) {
+TEST_P(ForestStoreTest, ListPagesWithACursor) {
     for (int i = 0; i < 5; ++i) store_.create(small_forest());
     auto first = store_.list(2, std::nullopt);
     ASSERT_EQ(first.items.size(), 2u);
@@ -85,7 +78,7 @@ TEST_F(ForestStoreTest, ListPagesWithACursor) {
     EXPECT_LT(raw(first.items[1].id), raw(second.items[0].id));
 }
 
-TEST_F(ForestStoreTest, PatchChangesOnlyGivenFields) {
+TEST_P(ForestStoreTest, PatchChangesOnlyGivenFields) {
     const auto id = store_.create(small_forest());
     store_.patch(id, {.name = "renamed", .rounds = std::nullopt, .uav = std::nullopt, .round_minutes = {}});
     auto stored = store_.get(id);
@@ -98,13 +91,13 @@ TEST_F(ForestStoreTest, PatchChangesOnlyGivenFields) {
     EXPECT_FALSE(stored.forest.uav.max_leg_km);
 }
 
-TEST_F(ForestStoreTest, PatchToInvalidRoundsIsRefusedByTheSchema) {
+TEST_P(ForestStoreTest, PatchToInvalidRoundsIsRefusedByTheSchema) {
     const auto id = store_.create(small_forest());
     EXPECT_THROW(store_.patch(id, {.name = {}, .rounds = 0, .uav = {}, .round_minutes = {}}), Error);
     EXPECT_EQ(store_.get(id).forest.rounds, 2);
 }
 
-TEST_F(ForestStoreTest, PointCrudAndUniqueNames) {
+TEST_P(ForestStoreTest, PointCrudAndUniqueNames) {
     const auto id = store_.create(small_forest());
     const auto pid = store_.add_point(id, {"L3", solver::Level::low, {9, 9}});
     EXPECT_EQ(store_.get_point(id, pid).point.name, "L3");
@@ -119,7 +112,7 @@ TEST_F(ForestStoreTest, PointCrudAndUniqueNames) {
     EXPECT_NO_THROW(store_.add_point(other, {"L3", solver::Level::low, {1, 1}}));
 }
 
-TEST_F(ForestStoreTest, PointOfAnotherForestIsNotFound) {
+TEST_P(ForestStoreTest, PointOfAnotherForestIsNotFound) {
     const auto a = store_.create(small_forest());
     const auto b = store_.create(small_forest());
     const auto pid = store_.get(a).point_ids.front();
@@ -127,9 +120,9 @@ TEST_F(ForestStoreTest, PointOfAnotherForestIsNotFound) {
     EXPECT_THROW(store_.remove_point(b, pid), NotFound);
 }
 
-TEST_F(ForestStoreTest, DeleteIsAConflictWhileAPlanIsQueued) {
+TEST_P(ForestStoreTest, DeleteIsAConflictWhileAPlanIsQueued) {
     const auto id = store_.create(small_forest());
-    JobStore jobs(connection_);
+    JobStore jobs(connection());
     const auto job = jobs.create({.forest_id = id,
                                   .algorithm = "memetic",
                                   .options_json = "{}",
@@ -142,8 +135,32 @@ TEST_F(ForestStoreTest, DeleteIsAConflictWhileAPlanIsQueued) {
     store_.remove(id);
     EXPECT_THROW(store_.get(id), NotFound);
     EXPECT_THROW(jobs.get(job.id), NotFound);  // finished plans go with their forest
-    EXPECT_EQ(count_rows(connection_, "points"), 0);
+    EXPECT_EQ(count_rows("points"), 0);
 }
+
+TEST_P(ForestStoreTest, ADuplicateNameInsideTheCallersTransactionLeavesItUsable) {
+    const auto id = store_.create(small_forest());
+    {
+        Transaction transaction(connection());
+        store_.lock(id);
+        EXPECT_THROW(store_.add_point(id, {"L1", solver::Level::low, {1, 1}}), DuplicateName);
+        EXPECT_THROW(store_.add_base(id, {"base", {2, 2}, 1}), DuplicateName);
+        // PostgreSQL aborts a transaction at its first error; the store's savepoint
+        // rolled back only the failed insert.
+        store_.add_point(id, {"L9", solver::Level::low, {9, 9}});
+        transaction.commit();
+    }
+    EXPECT_EQ(store_.list_points(id).size(), 4u);
+    EXPECT_EQ(store_.list_points(id).back().point.name, "L9");
+}
+
+TEST_P(ForestStoreTest, LockRefusesAnUnknownForest) {
+    Transaction transaction(connection());
+    EXPECT_THROW(store_.lock(ForestId{4242}), NotFound);
+    EXPECT_NO_THROW(store_.lock(store_.create(small_forest())));
+}
+
+LOOKOUT_STORE_TEST_ON_EVERY_BACKEND(ForestStoreTest);
 
 }  // namespace
 }  // namespace lookout::db
