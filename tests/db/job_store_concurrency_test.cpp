@@ -106,6 +106,22 @@ TEST_P(JobStoreRaceTest, ClaimersRacingOverFewJobsTakeEachOnce) {
     EXPECT_EQ(std::set<std::int64_t>(claimed.begin(), claimed.end()).size(), static_cast<std::size_t>(kJobs));
 }
 
+TEST_P(JobStoreRaceTest, OnePointNameFromManyConnectionsAtOnceIsStoredOnce) {
+    constexpr int kThreads = 6;
+    std::atomic<int> added{0}, duplicates{0};
+    on_threads(kThreads, [&](int, Connection& own) {
+        try {
+            ForestStore(own).add_point(forest_, {"L7", solver::Level::low, {7, 7}});
+            ++added;
+        } catch (const DuplicateName& duplicate) {
+            if (duplicate.kind() == DuplicateName::Kind::point && duplicate.name() == "L7") ++duplicates;
+        }
+    });
+    EXPECT_EQ(added, 1);
+    EXPECT_EQ(duplicates, kThreads - 1);
+    EXPECT_EQ(count_rows("points"), 2);
+}
+
 LOOKOUT_STORE_TEST_ON_EVERY_BACKEND(JobStoreRaceTest);
 
 // What only PostgreSQL has: row locks that claims skip, and LISTEN/NOTIFY.
@@ -168,6 +184,35 @@ TEST_P(JobStorePostgresTest, APlanAskedWhileItsForestIsBeingDeletedWaitsAndFinds
     asker.join();
     EXPECT_TRUE(not_found);
     EXPECT_EQ(count_rows("plans"), 0);
+}
+
+TEST_P(JobStorePostgresTest, AKeyInsertedByAWriterOutsideTheStoreStillMakesOnePlan) {
+    // The other writer's uncommitted row (its foreign key share-locks the forest row)
+    // makes create() wait at the forest lock; after the commit it answers with that row
+    // (ON CONFLICT DO NOTHING guards the same, should a writer ever get past the lock).
+    const auto other = open();
+    Transaction inserting(*other);
+    Statement insert(*other,
+                     "INSERT INTO plans (forest_id, status, algorithm, options_json, seed, idempotency_key, "
+                     "generations, created_at) VALUES (?, 'queued', 'memetic', '{}', 3, 'raced', 10, 'then') "
+                     "RETURNING id");
+    insert.bind(1, raw(forest_));
+    ASSERT_TRUE(insert.step());
+    const JobId theirs{insert.column_int64(0)};
+    insert.reset();
+    std::optional<CreatedJob> ours;
+    std::thread asker([&] {
+        const auto own = open();
+        ours = JobStore(*own).create(new_job("raced"));
+    });
+    wait_until_someone_waits_for_a_lock();
+    inserting.commit();
+    asker.join();
+    ASSERT_TRUE(ours);
+    EXPECT_EQ(ours->id, theirs);
+    EXPECT_FALSE(ours->created);
+    EXPECT_EQ(count_rows("plans"), 1);
+    EXPECT_EQ(count_rows("forest_snapshots"), 0);  // the loser's snapshot was rolled back
 }
 
 TEST_P(JobStorePostgresTest, ANotificationOfANewJobArrivesOnlyAfterTheCommit) {
