@@ -82,7 +82,10 @@ class DuplicateName : public Conflict {
 };
 
 // Reads and writes through one Connection (so one thread). Each write runs in its own
-// Transaction, which nests as a savepoint inside the caller's when there is one.
+// Transaction, which nests as a savepoint inside the caller's when there is one (so a
+// DuplicateName leaves the caller's transaction usable, on PostgreSQL too). Every write
+// to an existing forest first locks its row (lock(), or the updated_at touch that
+// takes the same row lock), so writers of one forest on several replicas take turns.
 // Unknown ids throw NotFound, duplicate names DuplicateName.
 class ForestStore {
   public:

@@ -141,14 +141,19 @@ RequeueCounts JobStore::requeue_expired(int max_attempts) { return requeue(max_a
 RequeueCounts JobStore::requeue(int max_attempts, bool only_expired) {
     Transaction transaction(connection_);
     RequeueCounts counts;
-    // A running row without a deadline predates leases: nobody can be renewing it.
-    const std::string orphaned =
-        only_expired ? expand_sql(connection_,
-                                  " WHERE status = 'running' AND (lease_until_ms IS NULL OR lease_until_ms < {now_ms})")
-                     : std::string(" WHERE status = 'running'");
+    // The rows to settle, as "WHERE id IN (...)" of each update below. A running row
+    // without a deadline predates leases: nobody can be renewing it. On PostgreSQL rows
+    // another transaction holds are skipped: their worker is writing them this moment,
+    // so it is alive, and a sweep that never waits cannot deadlock with renewals.
+    const auto orphaned = [&](std::string_view also) {
+        return expand_sql(connection_, std::string(" WHERE id IN (SELECT id FROM plans WHERE status = 'running'") +
+                                           (only_expired ? " AND (lease_until_ms IS NULL OR lease_until_ms < {now_ms})"
+                                                         : "") +
+                                           std::string(also) + " ORDER BY id{skip_locked})");
+    };
     Statement cancelled(connection_, expand_sql(connection_, "UPDATE plans SET status = 'cancelled', finished_at = "
                                                              "{now}, lease_owner = NULL, lease_until_ms = NULL") +
-                                         orphaned + " AND cancel_requested = 1");
+                                         orphaned(" AND cancel_requested = 1"));
     cancelled.run();
     counts.cancelled = connection_.changes();
     Statement failed(connection_,
@@ -156,10 +161,10 @@ RequeueCounts JobStore::requeue(int max_attempts, bool only_expired) {
                                 "UPDATE plans SET status = 'failed', finished_at = {now}, lease_owner = NULL, "
                                 "lease_until_ms = NULL, error = 'the server running this plan stopped during ' || "
                                 "attempts || ' attempts at it; giving up'") +
-                         orphaned + " AND attempts >= CAST(? AS INTEGER)");
+                         orphaned(" AND attempts >= CAST(? AS INTEGER)"));
     failed.bind(1, max_attempts).run();
     counts.failed = connection_.changes();
-    Statement requeued(connection_, "UPDATE plans SET " + std::string(kBackToQueue) + orphaned);
+    Statement requeued(connection_, "UPDATE plans SET " + std::string(kBackToQueue) + orphaned(""));
     requeued.run();
     counts.requeued = connection_.changes();
     if (counts.requeued > 0) notify(connection_, kJobsChannel);

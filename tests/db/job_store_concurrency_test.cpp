@@ -165,6 +165,28 @@ TEST_P(JobStorePostgresTest, AClaimSkipsTheRowAnotherClaimHoldsInsteadOfWaiting)
     EXPECT_EQ(JobStore(connection()).get(second).attempts, 1);
 }
 
+TEST_P(JobStorePostgresTest, ASweepSkipsAJobItsWorkerIsWritingInsteadOfWaiting) {
+    JobStore jobs(connection());
+    const auto id = jobs.create(new_job()).id;
+    const auto worker = open();
+    ASSERT_TRUE(JobStore(*worker).claim_next("slow", kLease));
+    Statement(connection(), "UPDATE plans SET lease_until_ms = lease_until_ms - 60000 WHERE id = ?")
+        .bind(1, raw(id))
+        .run();
+    // The worker stores its result just as its lease runs out; its commit is pending.
+    Transaction storing(*worker);
+    JobOutcome outcome;
+    outcome.result_json = "{}";
+    ASSERT_TRUE(JobStore(*worker).finish(id, "slow", outcome));
+    const auto started = std::chrono::steady_clock::now();
+    const auto counts = jobs.requeue_expired(3);  // would wait out lock_timeout without SKIP LOCKED
+    EXPECT_LT(std::chrono::steady_clock::now() - started, milliseconds(2000));
+    EXPECT_EQ(counts.requeued + counts.failed + counts.cancelled, 0);
+    storing.commit();
+    EXPECT_EQ(jobs.get(id).status, JobStatus::succeeded);
+    EXPECT_EQ(jobs.get(id).attempts, 1);
+}
+
 TEST_P(JobStorePostgresTest, APlanAskedWhileItsForestIsBeingDeletedWaitsAndFindsNoForest) {
     const auto deleter = open();
     Transaction deleting(*deleter);
