@@ -8,7 +8,7 @@
 
 #include "db/forest_patch.h"
 #include "db/ids.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "solver/forest.h"
 
 namespace lookout::db {
@@ -82,7 +82,10 @@ class DuplicateName : public Conflict {
 };
 
 // Reads and writes through one Connection (so one thread). Each write runs in its own
-// Transaction, which nests as a savepoint inside the caller's when there is one.
+// Transaction, which nests as a savepoint inside the caller's when there is one (so a
+// DuplicateName leaves the caller's transaction usable, on PostgreSQL too). Every write
+// to an existing forest first locks its row (lock(), or the updated_at touch that
+// takes the same row lock), so writers of one forest on several replicas take turns.
 // Unknown ids throw NotFound, duplicate names DuplicateName.
 class ForestStore {
   public:
@@ -96,6 +99,12 @@ class ForestStore {
     StoredForest get_settings(ForestId id);
     int count_points(ForestId id);
     bool exists(ForestId id);
+    // Inside a write transaction: the forest stays as it is (no other transaction writes
+    // it, its points, bases, zones or plans' snapshots) until this one ends; NotFound
+    // when there is no such forest. The first call of every write transaction that
+    // checks the forest before it writes. PostgreSQL: a row lock (FOR UPDATE) on the
+    // forest; SQLite: only the check, BEGIN IMMEDIATE already makes the writer alone.
+    void lock(ForestId id);
     // Forests in id order, after cursor (an id), at most limit of them.
     Page<ForestSummary> list(int limit, std::optional<std::int64_t> cursor);
     void patch(ForestId id, const ForestPatch& patch);
