@@ -66,8 +66,15 @@ paths:
               schema: {$ref: "#/components/schemas/Health"}
               examples:
                 ok:
-                  value: {"status": "ok", "version": "0.1.0", "queue_depth": 0, "running": 1, "workers": 2, "max_queue": 1000}
+                  value: {"status": "ok", "version": "0.1.0", "database": "sqlite", "queue_depth": 0, "running": 1, "workers": 2, "max_queue": 1000}
         "405": {$ref: "#/components/responses/MethodNotAllowed"}
+        "503":
+          description: This replica cannot reach its database (a load balancer takes it out of rotation).
+          headers:
+            Retry-After: {schema: {type: integer}}
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
 
   /openapi.yaml:
     get:
@@ -1301,6 +1308,7 @@ components:
         running: {type: integer, description: Plans being solved by this process.}
         workers: {type: integer}
         max_queue: {type: integer}
+        database: {type: string, enum: [sqlite, postgresql], description: The backend this replica stores in.}
 
     Level: {type: string, enum: [high, low]}
     Crs:

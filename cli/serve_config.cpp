@@ -15,7 +15,7 @@ struct OptionName {
     const char* env;
 };
 
-constexpr std::array<OptionName, 28> kOptions{{
+constexpr std::array<OptionName, 30> kOptions{{
     {"host", "LOOKOUT_HOST"},
     {"port", "LOOKOUT_PORT"},
     {"db", "LOOKOUT_DB"},
@@ -33,6 +33,8 @@ constexpr std::array<OptionName, 28> kOptions{{
     {"keep-alive-timeout", "LOOKOUT_KEEP_ALIVE_TIMEOUT"},
     {"progress-interval-ms", "LOOKOUT_PROGRESS_INTERVAL_MS"},
     {"lease-ms", "LOOKOUT_LEASE_MS"},
+    {"lease-seconds", "LOOKOUT_LEASE_SECONDS"},
+    {"db-pool", "LOOKOUT_DB_POOL"},
     {"max-attempts", "LOOKOUT_MAX_ATTEMPTS"},
     {"drain-seconds", "LOOKOUT_DRAIN_SECONDS"},
     {"max-generations", "LOOKOUT_MAX_GENERATIONS"},
@@ -74,13 +76,14 @@ EnvLookup process_env() {
 }
 
 const char* serve_usage() {
-    return "usage: lookout serve [--host 127.0.0.1] [--port 8080] [--db lookout.db] [--workers 2]\n"
+    return "usage: lookout serve [--host 127.0.0.1] [--port 8080] [--db lookout.db|postgresql://...]\n"
+           "                     [--db-pool 8] [--workers 2]\n"
            "                     [--http-threads 64] [--max-queue 1000] [--max-body-bytes 8388608]\n"
            "                     [--max-points 5000] [--max-rounds 24] [--max-population 1000]\n"
            "                     [--max-generations 100000] [--max-time-limit 600] [--max-json-depth 32]\n"
            "                     [--read-timeout 5] [--write-timeout 5] [--request-timeout 60]\n"
            "                     [--keep-alive-timeout 2]\n"
-           "                     [--progress-interval-ms 1000] [--lease-ms 30000] [--max-attempts 3]\n"
+           "                     [--progress-interval-ms 1000] [--lease-seconds 30] [--max-attempts 3]\n"
            "                     [--drain-seconds 10] [--log-level info]\n"
            "                     [--cors-origins https://a.example,https://b.example] [--api-key-file FILE]\n"
            "                     [--max-header-bytes 32768] [--max-header-fields 100]\n"
@@ -90,6 +93,11 @@ const char* serve_usage() {
            "API keys: one per line in --api-key-file (LOOKOUT_API_KEY_FILE), and/or a comma\n"
            "separated list in LOOKOUT_API_KEYS. With keys, every /v1 route but /v1/health needs\n"
            "'Authorization: Bearer KEY'; without, the API is open.\n"
+           "--db: a SQLite file (one process serves it), or a PostgreSQL URL such as\n"
+           "postgresql://lookout:PASSWORD@db.example:5432/lookout, which any number of replicas\n"
+           "may share. --db-pool N: database connections for the HTTP threads (a request holds one).\n"
+           "--lease-seconds N: a running plan's lease; a replica that dies leaves leases that run\n"
+           "out after N s, then another replica runs the plan again (--lease-ms for finer steps).\n"
            "--plan-retention N: finished (succeeded, failed, cancelled) plans kept per forest; older\n"
            "ones are deleted when a plan is asked for and at startup.\n";
 }
@@ -106,9 +114,10 @@ Config parse_config(const std::vector<std::string>& args, const EnvLookup& env) 
     if (auto host = cli.text("host")) config.host = *host;
     if (auto port = cli.integer("port", 0, 65535)) config.port = to_int(*port);
     if (auto db = cli.text("db")) {
-        if (db->empty()) throw UsageError("--db must name a file");
-        config.db_path = *db;
+        if (db->empty()) throw UsageError("--db must name a SQLite file or a postgresql:// URL");
+        config.database = *db;
     }
+    if (auto pool = cli.integer("db-pool", 1, 1024)) config.db_pool = to_int(*pool);
     if (auto workers = cli.integer("workers", 1, 64)) config.workers = to_int(*workers);
     if (auto threads = cli.integer("http-threads", 1, 1024)) config.http_threads = to_int(*threads);
     if (auto queue = cli.integer("max-queue", 1, 1000000)) config.max_queue = to_int(*queue);
@@ -131,7 +140,13 @@ Config parse_config(const std::vector<std::string>& args, const EnvLookup& env) 
     if (auto fields = cli.integer("max-header-fields", 8, 10000)) config.max_header_fields = static_cast<std::size_t>(*fields);
     if (auto cap = cli.integer("max-connections-per-client", 0, 100000)) config.max_connections_per_client = to_int(*cap);
     if (auto ms = cli.integer("progress-interval-ms", 10, 600000)) config.progress_interval_ms = to_int(*ms);
-    if (auto ms = cli.integer("lease-ms", 1000, 86400000)) config.lease_ms = to_int(*ms);
+    // Two spellings of one setting: given both (say one from the environment), which one
+    // was meant is a guess, so neither is taken.
+    const auto lease_ms = cli.integer("lease-ms", 1000, 86400000);
+    const auto lease_s = cli.integer("lease-seconds", 1, 86400);
+    if (lease_ms && lease_s) throw UsageError("give --lease-seconds or --lease-ms, not both");
+    if (lease_ms) config.lease_ms = to_int(*lease_ms);
+    if (lease_s) config.lease_ms = to_int(*lease_s * 1000);
     if (auto attempts = cli.integer("max-attempts", 1, 100)) config.max_attempts = to_int(*attempts);
     if (auto seconds = cli.integer("drain-seconds", 0, 3600)) config.drain_seconds = to_int(*seconds);
     if (auto generations = cli.integer("max-generations", 1, 10000000)) config.plan.max_generations = to_int(*generations);

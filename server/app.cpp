@@ -10,18 +10,17 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
-#include <random>
 #include <stdexcept>
 
 #include "db/job_store.h"
 #include "db/migrations.h"
+#include "db/pool.h"
 #include "server/build_info.h"
 #include "server/http/errors.h"
 #include "server/http/http_server.h"
 #include "server/jobs/job_queue.h"
 #include "server/http/request_pipeline.h"
 #include "server/routes.h"
-#include "server/http/thread_connections.h"
 #include "server/plan_cache.h"
 #include "server/ogc_routes.h"
 #include "server/view_routes.h"
@@ -34,14 +33,18 @@ using Clock = std::chrono::steady_clock;
 // Finished plan documents kept in memory (a finished case3 plan document is 1.2 KB).
 constexpr std::size_t kPlanCacheBytes = 64 * 1024 * 1024;
 
+// A request waits this long for a free database connection, then gets 503: a small
+// pool with many HTTP threads queues requests rather than failing them at once.
+constexpr std::chrono::milliseconds kConnectionWait{5000};
+
+// What /v1/health reports as "database".
+const char* database_backend(const std::string& location) {
+    return db::is_postgres_location(location) ? "postgresql" : "sqlite";
+}
+
 // Connections the kernel may hold for accept(); httplib's own 5 makes a burst of
 // connects wait for SYN retransmissions.
 constexpr int kListenBacklog = 1024;
-
-std::string lease_owner() {
-    std::random_device entropy;
-    return "pid" + std::to_string(::getpid()) + "-" + std::to_string(entropy());
-}
 
 }  // namespace
 
@@ -53,7 +56,7 @@ App::~App() {
 }
 
 void App::take_lock() {
-    lock_path_ = config_.db_path + ".lock";
+    lock_path_ = config_.database + ".lock";
     // A start that fails removes the lock file it created (remove_lock_file below);
     // another process may do that between our open and our flock, leaving us a lock
     // on a file no longer under that name: check the name still leads to our file.
@@ -70,7 +73,7 @@ void App::take_lock() {
             const int error = errno;
             ::close(fd);
             if (error == EWOULDBLOCK)
-                throw std::runtime_error("another lookout serve is using " + config_.db_path + " (" + lock_path_ +
+                throw std::runtime_error("another lookout serve is using " + config_.database + " (" + lock_path_ +
                                          " is locked)");
             throw std::runtime_error("cannot lock " + lock_path_ + ": " + std::strerror(error));
         }
@@ -122,10 +125,11 @@ void App::start() {
         spdlog::warn("no API keys (--api-key-file, LOOKOUT_API_KEYS): the API is open to anyone who can reach {}",
                      config_.host);
 
-    // One serving process per database: the re-queue below takes every running row for
-    // an orphan of a dead process, which is only true when no other process serves it.
-    // The kernel drops the lock when the process dies, kill -9 included.
-    take_lock();
+    // One serving process per SQLite file: the startup re-queue takes every running row
+    // for an orphan of a dead process, which is only true when no other process serves
+    // it. The kernel drops the lock when the process dies, kill -9 included. A
+    // PostgreSQL database is shared by replicas: leases tell the orphans instead.
+    if (!db::is_postgres_location(config_.database)) take_lock();
     try {
         start_locked();
     } catch (...) {
@@ -136,10 +140,14 @@ void App::start() {
 }
 
 void App::prepare_database() {
-    // open_database checks that the file is ours before it changes anything.
-    const auto connection = db::open_database(config_.db_path);
+    // open_database checks that the database is ours before it changes anything, and
+    // migrates it (once, when replicas start together).
+    const auto connection = db::open_database(config_.database);
     db::JobStore jobs(*connection);
-    const auto counts = jobs.requeue_running(config_.max_attempts);
+    // Alone on the database (the lock file), every running row is an orphan; among
+    // replicas, only those whose lease ran out.
+    const bool alone = lock_fd_ >= 0;
+    const auto counts = alone ? jobs.requeue_running(config_.max_attempts) : jobs.requeue_expired(config_.max_attempts);
     if (counts.requeued || counts.failed || counts.cancelled)
         spdlog::warn("plans left running by an earlier process: {} queued again, {} failed after {} attempts, "
                      "{} cancelled",
@@ -152,12 +160,18 @@ void App::prepare_database() {
 
 void App::start_locked() {
     prepare_database();
-    connections_ = std::make_unique<ThreadConnections>(config_.db_path);
-    queue_ = std::make_unique<JobQueue>(JobQueueOptions{config_.db_path, config_.workers,
-                                                        std::chrono::milliseconds(config_.progress_interval_ms),
-                                                        std::chrono::milliseconds(config_.lease_ms), lease_owner()});
-    context_ = std::make_unique<RouteContext>(
-        RouteContext{config_, *connections_, *queue_, std::make_shared<PlanCache>(kPlanCacheBytes)});
+    connections_ = std::make_unique<db::ConnectionPool>(config_.database, config_.db_pool);
+    JobQueueOptions queue;
+    queue.database = config_.database;
+    queue.workers = config_.workers;
+    queue.progress_interval = std::chrono::milliseconds(config_.progress_interval_ms);
+    queue.lease = std::chrono::milliseconds(config_.lease_ms);
+    queue.owner = lease_owner();
+    queue.max_attempts = config_.max_attempts;
+    queue_ = std::make_unique<JobQueue>(std::move(queue));
+    context_ = std::make_unique<RouteContext>(RouteContext{config_, *connections_, *queue_,
+                                                           std::make_shared<PlanCache>(kPlanCacheBytes),
+                                                           kConnectionWait, database_backend(config_.database)});
     ConnectionLimits limits;
     limits.header_timeout = std::chrono::seconds(config_.read_timeout_s);
     limits.read_timeout = std::chrono::seconds(config_.read_timeout_s);
@@ -193,7 +207,8 @@ void App::start_locked() {
     // right after start() cannot miss it.
     while (!http_->is_running() && listening_done_.wait_for(std::chrono::milliseconds(1)) != std::future_status::ready) {
     }
-    spdlog::info("listening on http://{}:{} with {} workers", config_.host, port_, config_.workers);
+    spdlog::info("listening on http://{}:{} with {} workers on {}", config_.host, port_, config_.workers,
+                 db::redact_location(config_.database));
 }
 
 void App::stop(std::chrono::milliseconds grace) {

@@ -11,11 +11,14 @@
 
 #include "server/config.h"
 
+namespace lookout::db {
+class ConnectionPool;
+}
+
 namespace lookout::server {
 
 class HttpServer;
 class JobQueue;
-class ThreadConnections;
 struct RouteContext;
 
 class App {
@@ -26,15 +29,17 @@ class App {
     App(const App&) = delete;
     App& operator=(const App&) = delete;
 
-    // Locks the database for this process (<db>.lock, flock), migrates it, re-queues
-    // jobs a dead process left running, starts the workers, binds (port 0: any free
-    // port) and listens on a thread of its own. Returns once requests are being served.
-    // Throws when another process serves the database, the database cannot be opened
-    // (or is not ours: nothing in it changes then) or the port cannot be bound; a
-    // failed start leaves no lock behind, nor a lock file it created.
+    // Locks a SQLite database for this process (<db>.lock, flock; a PostgreSQL one is
+    // shared by replicas), migrates it, re-queues jobs a dead process left running (on
+    // PostgreSQL: those whose lease ran out), starts the workers, binds (port 0: any
+    // free port) and listens on a thread of its own. Returns once requests are being
+    // served. Throws when another process serves the SQLite file, the database cannot be
+    // opened (or is not ours: nothing in it changes then) or the port cannot be bound;
+    // a failed start leaves no lock behind, nor a lock file it created.
     void start();
     // Stops accepting requests, then stops the workers: running jobs get up to `grace`
-    // to finish, the rest go back to queued. Idempotent; any thread but a handler's.
+    // to finish, the rest go back to queued (for another replica to take at once).
+    // Nothing else in the database changes. Idempotent; any thread but a handler's.
     void stop(std::chrono::milliseconds grace = std::chrono::milliseconds{0});
     // Blocks until the HTTP server has stopped (after stop(), or a listen failure).
     void wait();
@@ -54,7 +59,7 @@ class App {
     void prepare_database();
 
     Config config_;
-    std::unique_ptr<ThreadConnections> connections_;
+    std::unique_ptr<db::ConnectionPool> connections_;
     std::unique_ptr<JobQueue> queue_;
     std::unique_ptr<RouteContext> context_;
     std::unique_ptr<HttpServer> http_;

@@ -2,11 +2,14 @@
 
 #include <sstream>
 
+#include "db/connection.h"
+
 namespace lookout::server {
 
 std::string describe(const Config& config) {
     std::ostringstream line;
-    line << "host=" << config.host << " port=" << config.port << " db=" << config.db_path
+    line << "host=" << config.host << " port=" << config.port << " db=" << db::redact_location(config.database)
+         << " db_pool=" << config.db_pool
          << " workers=" << config.workers << " http_threads=" << config.http_threads
          << " max_queue=" << config.max_queue << " max_body_bytes=" << config.max_body_bytes
          << " max_points=" << config.input.max_points << " max_rounds=" << config.input.max_rounds

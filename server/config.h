@@ -14,7 +14,10 @@ namespace lookout::server {
 struct Config {
     std::string host = "127.0.0.1";
     int port = 8080;              // 0: any free port (tests)
-    std::string db_path = "lookout.db";
+    // A SQLite file, or a postgresql:// (postgres://) URL: several replicas may share
+    // one PostgreSQL database; a SQLite file belongs to one process.
+    std::string database = "lookout.db";
+    int db_pool = 8;              // database connections shared by the HTTP threads
     int workers = 2;              // solver threads
     // httplib serves one connection per pool thread, for as long as the connection
     // lasts; a generous pool plus short timeouts keeps slow clients from starving it.
@@ -30,7 +33,9 @@ struct Config {
     std::size_t max_header_fields = 100;       // header fields per request (431 beyond)
     int max_connections_per_client = 0;        // per client address; 0: no cap (behind a proxy)
     int progress_interval_ms = 1000;  // progress reaches the DB at most this often
-    int lease_ms = 30000;             // a running job's lease, renewed with each progress write
+    // A running job's lease: renewed every third of it while this process lives; once
+    // it runs out (a replica died) any replica queues the job again.
+    int lease_ms = 30000;
     int max_attempts = 3;             // a job the process died on this many times fails
     int drain_seconds = 10;           // on SIGTERM, running jobs get this long to finish
     // Finished plans kept per forest (the newest); older ones and the forest snapshots
@@ -46,7 +51,7 @@ struct Config {
 };
 
 // One line for the startup log: every setting and limit, the number of API keys (never
-// the keys).
+// the keys), the database without its password.
 std::string describe(const Config& config);
 
 }  // namespace lookout::server

@@ -10,7 +10,6 @@
 #include "server/config.h"
 #include "server/documents.h"
 #include "server/route_handlers.h"
-#include "server/http/thread_connections.h"
 
 namespace lookout::server {
 namespace {
@@ -65,13 +64,14 @@ std::size_t index_of(const db::StoredForest& stored, const std::vector<Id>& ids,
 // never waits for it), then again inside the transaction when another write changed the
 // forest meanwhile, and runs `write` there.
 using Change = std::function<Changed(const db::StoredForest&)>;
-void change_forest(RouteContext& context, db::ForestId id, const Change& change,
+void change_forest(RequestContext& context, db::ForestId id, const Change& change,
                    const std::function<void(db::ForestStore&)>& write) {
-    auto& connection = context.connections.get();
+    auto& connection = context.connection();
     db::ForestStore store(connection);
     const db::StoredForest before = store.get(id);
     check_changed(change(before), context.config.input);
     db::Transaction transaction(connection);
+    store.lock(id);  // no other replica writes the forest until this commits
     const db::StoredForest now = store.get(id);
     if (!(now.forest == before.forest && now.base_ids == before.base_ids && now.zone_ids == before.zone_ids))
         check_changed(change(now), context.config.input);
@@ -93,18 +93,18 @@ void apply(solver::Zone& zone, const api::ZonePatch& patch) {
 
 }  // namespace
 
-void list_bases(RouteContext& context, const Request& request, Response& response) {
-    db::ForestStore store(context.connections.get());
+void list_bases(RequestContext& context, const Request& request, Response& response) {
+    db::ForestStore store(context.connection());
     const auto settings = store.get_settings(forest_id(request));
     nlohmann::json items = nlohmann::json::array();
     for (const auto& base : store.list_bases(settings.id)) items.push_back(base_document(base, api::frame_of(settings.forest)));
     send_json(response, 200, {{"items", std::move(items)}});
 }
 
-void create_base(RouteContext& context, const Request& request, Response& response) {
+void create_base(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json"});
     const auto id = forest_id(request);
-    db::ForestStore store(context.connections.get());
+    db::ForestStore store(context.connection());
     const auto frame = api::frame_of(store.get_settings(id).forest);
     const solver::Base base = api::parse_base(request.body, frame, context.config.input);
     db::BaseId created{};
@@ -121,18 +121,18 @@ void create_base(RouteContext& context, const Request& request, Response& respon
     send_json(response, 201, base_document(store.get_base(id, created), frame));
 }
 
-void get_base(RouteContext& context, const Request& request, Response& response) {
-    db::ForestStore store(context.connections.get());
+void get_base(RequestContext& context, const Request& request, Response& response) {
+    db::ForestStore store(context.connection());
     const auto id = forest_id(request);
     const auto frame = api::frame_of(store.get_settings(id).forest);
     send_json(response, 200, base_document(store.get_base(id, base_id(request)), frame));
 }
 
-void patch_base(RouteContext& context, const Request& request, Response& response) {
+void patch_base(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto id = forest_id(request);
     const auto bid = base_id(request);
-    db::ForestStore store(context.connections.get());
+    db::ForestStore store(context.connection());
     store.get_base(id, bid);  // 404 before judging the body
     const auto frame = api::frame_of(store.get_settings(id).forest);
     const auto patch = api::parse_base_patch(request.body, frame, context.config.input);
@@ -153,10 +153,10 @@ void patch_base(RouteContext& context, const Request& request, Response& respons
     send_json(response, 200, base_document(store.get_base(id, bid), frame));
 }
 
-void delete_base(RouteContext& context, const Request& request, Response& response) {
+void delete_base(RequestContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
     const auto bid = base_id(request);
-    db::ForestStore store(context.connections.get());
+    db::ForestStore store(context.connection());
     store.get_base(id, bid);
     change_forest(
         context, id,
@@ -170,8 +170,8 @@ void delete_base(RouteContext& context, const Request& request, Response& respon
     response.status = 204;
 }
 
-void list_zones(RouteContext& context, const Request& request, Response& response) {
-    db::ForestStore store(context.connections.get());
+void list_zones(RequestContext& context, const Request& request, Response& response) {
+    db::ForestStore store(context.connection());
     const auto settings = store.get_settings(forest_id(request));
     nlohmann::json items = nlohmann::json::array();
     for (std::size_t i = 0; i < settings.forest.no_fly.size(); ++i)
@@ -180,10 +180,10 @@ void list_zones(RouteContext& context, const Request& request, Response& respons
     send_json(response, 200, {{"items", std::move(items)}});
 }
 
-void create_zone(RouteContext& context, const Request& request, Response& response) {
+void create_zone(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json"});
     const auto id = forest_id(request);
-    db::ForestStore store(context.connections.get());
+    db::ForestStore store(context.connection());
     const auto settings = store.get_settings(id);
     const auto frame = api::frame_of(settings.forest);
     const solver::Zone zone = api::parse_zone(request.body, frame, settings.forest.no_fly.size(), context.config.input);
@@ -201,18 +201,18 @@ void create_zone(RouteContext& context, const Request& request, Response& respon
     send_json(response, 201, zone_document(store.get_zone(id, created), frame));
 }
 
-void get_zone(RouteContext& context, const Request& request, Response& response) {
-    db::ForestStore store(context.connections.get());
+void get_zone(RequestContext& context, const Request& request, Response& response) {
+    db::ForestStore store(context.connection());
     const auto id = forest_id(request);
     const auto frame = api::frame_of(store.get_settings(id).forest);
     send_json(response, 200, zone_document(store.get_zone(id, zone_id(request)), frame));
 }
 
-void patch_zone(RouteContext& context, const Request& request, Response& response) {
+void patch_zone(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto id = forest_id(request);
     const auto zid = zone_id(request);
-    db::ForestStore store(context.connections.get());
+    db::ForestStore store(context.connection());
     store.get_zone(id, zid);
     const auto frame = api::frame_of(store.get_settings(id).forest);
     const auto patch = api::parse_zone_patch(request.body, frame, context.config.input);
@@ -232,10 +232,10 @@ void patch_zone(RouteContext& context, const Request& request, Response& respons
     send_json(response, 200, zone_document(store.get_zone(id, zid), frame));
 }
 
-void delete_zone(RouteContext& context, const Request& request, Response& response) {
+void delete_zone(RequestContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
     const auto zid = zone_id(request);
-    db::ForestStore store(context.connections.get());
+    db::ForestStore store(context.connection());
     store.get_zone(id, zid);
     change_forest(
         context, id,

@@ -7,7 +7,6 @@
 #include "server/documents.h"
 #include "server/plan_cache.h"
 #include "server/route_handlers.h"
-#include "server/http/thread_connections.h"
 
 namespace lookout::server {
 namespace {
@@ -72,21 +71,21 @@ void apply(solver::Point& point, const api::PointPatch& patch) {
 
 }  // namespace
 
-void list_forests(RouteContext& context, const Request& request, Response& response) {
+void list_forests(RequestContext& context, const Request& request, Response& response) {
     const int limit = query_limit(request);
     const auto cursor = query_cursor(request);
-    const auto page = db::ForestStore(context.connections.get()).list(limit, cursor);
+    const auto page = db::ForestStore(context.connection()).list(limit, cursor);
     nlohmann::json items = nlohmann::json::array();
     for (const auto& row : page.items) items.push_back(forest_summary(row));
     send_json(response, 200, page_document(std::move(items), page.next_cursor));
 }
 
-void create_forest(RouteContext& context, const Request& request, Response& response) {
+void create_forest(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", kGeoJson});
     const solver::Forest forest = media_type(request) == kGeoJson
                                       ? api::parse_forest_geojson(request.body, context.config.input)
                                       : api::parse_forest(request.body, context.config.input);
-    auto& connection = context.connections.get();
+    auto& connection = context.connection();
     db::ForestStore store(connection);
     db::Transaction transaction(connection);
     const db::ForestId id = store.create(forest);
@@ -96,24 +95,25 @@ void create_forest(RouteContext& context, const Request& request, Response& resp
     send_json(response, 201, forest_document(stored));
 }
 
-void get_forest(RouteContext& context, const Request& request, Response& response) {
-    send_json(response, 200, forest_document(db::ForestStore(context.connections.get()).get(forest_id(request))));
+void get_forest(RequestContext& context, const Request& request, Response& response) {
+    send_json(response, 200, forest_document(db::ForestStore(context.connection()).get(forest_id(request))));
 }
 
 // Every write below checks its input before it takes the write lock (a refusal never
 // waits for it), then again inside the transaction against what is stored by then,
 // cheaply: one row of settings and the point itself, except a PATCH of the UAV limits,
 // which must see every point.
-void patch_forest(RouteContext& context, const Request& request, Response& response) {
+void patch_forest(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto patch = api::parse_forest_patch(request.body, context.config.input);
     const auto id = forest_id(request);
-    auto& connection = context.connections.get();
+    auto& connection = context.connection();
     db::ForestStore store(connection);
     // A smaller max_leg_km can strand a point: refuse before anything is written.
     api::check_plannable(patched(store.get(id).forest, patch), context.config.input);
     {
         db::Transaction transaction(connection);
+        store.lock(id);  // no other replica writes the forest until this commits
         // Points added since were checked against the limits as they were then.
         if (patch.uav)
             api::check_plannable(patched(store.get(id).forest, patch), context.config.input);
@@ -125,16 +125,16 @@ void patch_forest(RouteContext& context, const Request& request, Response& respo
     send_json(response, 200, forest_document(store.get(id)));
 }
 
-void delete_forest(RouteContext& context, const Request& request, Response& response) {
+void delete_forest(RequestContext& context, const Request& request, Response& response) {
     const db::ForestId id = forest_id(request);
-    db::ForestStore(context.connections.get()).remove(id);
+    db::ForestStore(context.connection()).remove(id);
     // After the commit, so that a GET that read the plan before it cannot put it back.
     if (context.plans) context.plans->evict_forest(id);
     response.status = 204;
 }
 
-void list_points(RouteContext& context, const Request& request, Response& response) {
-    auto& connection = context.connections.get();
+void list_points(RequestContext& context, const Request& request, Response& response) {
+    auto& connection = context.connection();
     db::ForestStore store(connection);
     const auto stored = store.get(forest_id(request));
     nlohmann::json items = nlohmann::json::array();
@@ -143,15 +143,16 @@ void list_points(RouteContext& context, const Request& request, Response& respon
     send_json(response, 200, {{"items", std::move(items)}});
 }
 
-void create_point(RouteContext& context, const Request& request, Response& response) {
+void create_point(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json"});
     const auto id = forest_id(request);
-    auto& connection = context.connections.get();
+    auto& connection = context.connection();
     db::ForestStore store(connection);
     const solver::Forest before = store.get_settings(id).forest;
     const solver::Point point = api::parse_point(request.body, api::frame_of(before), context.config.input);
     check_point_against(before, point, context.config.input);
     db::Transaction transaction(connection);
+    store.lock(id);
     // A PATCH of the limits may have committed since.
     const solver::Forest settings = store.get_settings(id).forest;
     if (!(settings == before)) check_point_against(settings, point, context.config.input);
@@ -163,19 +164,19 @@ void create_point(RouteContext& context, const Request& request, Response& respo
     send_json(response, 201, point_document(stored, api::frame_of(settings)));
 }
 
-void get_point(RouteContext& context, const Request& request, Response& response) {
-    auto& connection = context.connections.get();
+void get_point(RequestContext& context, const Request& request, Response& response) {
+    auto& connection = context.connection();
     db::ForestStore store(connection);
     const auto id = forest_id(request);
     const auto forest = store.get(id);
     send_json(response, 200, point_document(store.get_point(id, point_id(request)), api::frame_of(forest.forest)));
 }
 
-void patch_point(RouteContext& context, const Request& request, Response& response) {
+void patch_point(RequestContext& context, const Request& request, Response& response) {
     require_media_type(request, {"application/json", "application/merge-patch+json"});
     const auto id = forest_id(request);
     const auto pid = point_id(request);
-    auto& connection = context.connections.get();
+    auto& connection = context.connection();
     db::ForestStore store(connection);
     const solver::Forest before = store.get_settings(id).forest;
     const auto patch = api::parse_point_patch(request.body, api::frame_of(before), context.config.input);
@@ -183,6 +184,7 @@ void patch_point(RouteContext& context, const Request& request, Response& respon
     apply(point, patch);
     check_point_against(before, point, context.config.input);
     db::Transaction transaction(connection);
+    store.lock(id);
     // The point and the limits as they are now: another write may have committed since.
     const solver::Forest settings = store.get_settings(id).forest;
     solver::Point current = store.get_point(id, pid).point;
@@ -194,13 +196,13 @@ void patch_point(RouteContext& context, const Request& request, Response& respon
     send_json(response, 200, point_document(updated, api::frame_of(settings)));
 }
 
-void delete_point(RouteContext& context, const Request& request, Response& response) {
-    db::ForestStore(context.connections.get()).remove_point(forest_id(request), point_id(request));
+void delete_point(RequestContext& context, const Request& request, Response& response) {
+    db::ForestStore(context.connection()).remove_point(forest_id(request), point_id(request));
     response.status = 204;
 }
 
-void forest_geojson(RouteContext& context, const Request& request, Response& response) {
-    const auto stored = db::ForestStore(context.connections.get()).get(forest_id(request));
+void forest_geojson(RequestContext& context, const Request& request, Response& response) {
+    const auto stored = db::ForestStore(context.connection()).get(forest_id(request));
     nlohmann::json collection = api::forest_to_geojson(stored.forest);
     collection["id"] = db::raw(stored.id);
     send_json(response, 200, collection, kGeoJson);

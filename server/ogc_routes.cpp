@@ -12,7 +12,6 @@
 #include "db/forest_store.h"
 #include "db/job_store.h"
 #include "server/http/http_support.h"
-#include "server/http/thread_connections.h"
 #include "server/jobs/snapshot.h"
 
 namespace lookout::server {
@@ -66,8 +65,8 @@ void each_finished_plan(db::Connection& connection, const auto& visit) {
     } while (filter.cursor);
 }
 
-std::vector<json> gather(RouteContext& context, const std::string& collection) {
-    auto& connection = context.connections.get();
+std::vector<json> gather(RequestContext& context, const std::string& collection) {
+    auto& connection = context.connection();
     db::Transaction snapshot(connection);  // one consistent read of every table
     std::vector<json> features;
     if (collection == "forests" || collection == "points") {
@@ -95,8 +94,8 @@ std::vector<json> gather(RouteContext& context, const std::string& collection) {
 }
 
 // The CRSs the collections offer: CRS84, EPSG:4326 and the forests' projected CRSs.
-api::OgcCrsList offered_crs(RouteContext& context) {
-    db::ForestStore forests(context.connections.get());
+api::OgcCrsList offered_crs(RequestContext& context) {
+    db::ForestStore forests(context.connection());
     std::vector<std::string> names;
     std::optional<std::int64_t> cursor;
     do {
@@ -107,7 +106,7 @@ api::OgcCrsList offered_crs(RouteContext& context) {
     return api::ogc_crs_list(names);
 }
 
-api::OgcQuery query_of(RouteContext& context, const Request& request) {
+api::OgcQuery query_of(RequestContext& context, const Request& request) {
     return api::parse_ogc_query({parameter(request, "limit"), parameter(request, "offset"), parameter(request, "bbox"),
                                  parameter(request, "crs"), parameter(request, "bbox-crs")},
                                 offered_crs(context));
@@ -118,25 +117,25 @@ void send_features(Response& response, const json& body, const api::OgcQuery& qu
     send_json(response, 200, body, kGeoJson);
 }
 
-void landing(RouteContext&, const Request& request, Response& response) {
+void landing(RequestContext&, const Request& request, Response& response) {
     const std::string base = base_url(request);
     send_json(response, 200, api::ogc_landing_page(base, base.substr(0, base.size() - 4) + "/openapi.yaml"));
 }
 
-void conformance(RouteContext&, const Request&, Response& response) {
+void conformance(RequestContext&, const Request&, Response& response) {
     send_json(response, 200, api::ogc_conformance());
 }
 
-void collections(RouteContext& context, const Request& request, Response& response) {
+void collections(RequestContext& context, const Request& request, Response& response) {
     send_json(response, 200, api::ogc_collections(base_url(request), offered_crs(context)));
 }
 
-void collection(RouteContext& context, const Request& request, Response& response) {
+void collection(RequestContext& context, const Request& request, Response& response) {
     const std::string name = collection_of(request);
     send_json(response, 200, api::ogc_collection(base_url(request), name, offered_crs(context)));
 }
 
-void items(RouteContext& context, const Request& request, Response& response) {
+void items(RequestContext& context, const Request& request, Response& response) {
     const std::string name = collection_of(request);
     const api::OgcQuery query = query_of(context, request);
     std::vector<json> features = gather(context, name);
@@ -147,7 +146,7 @@ void items(RouteContext& context, const Request& request, Response& response) {
     send_features(response, page, query);
 }
 
-void item(RouteContext& context, const Request& request, Response& response) {
+void item(RequestContext& context, const Request& request, Response& response) {
     const std::string name = collection_of(request);
     const std::int64_t id = path_id(request, 2, "feature");
     const api::OgcQuery query = query_of(context, request);
@@ -186,10 +185,7 @@ std::vector<RouteInfo> ogc_route_table() {
 
 void register_ogc_routes(Router& router, RouteContext& context) {
     for (const auto& route : kOgcRoutes)
-        router.add("GET", route.pattern, [&context, handler = route.handler](const Request& request,
-                                                                      Response& response) {
-            handler(context, request, response);
-        });
+        router.add("GET", route.pattern, bind_handler(context, route.handler));
 }
 
 }  // namespace lookout::server

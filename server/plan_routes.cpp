@@ -16,7 +16,6 @@
 #include "server/jobs/job_queue.h"
 #include "server/jobs/snapshot.h"
 #include "server/route_handlers.h"
-#include "server/http/thread_connections.h"
 #include "solver/branch_and_cut.h"
 #include "solver/instance.h"
 
@@ -53,7 +52,7 @@ std::optional<db::JobStatus> query_status(const Request& request) {
     return status;
 }
 
-void send_plan_page(RouteContext& context,
+void send_plan_page(RequestContext& context,
                     const Request& request,
                     Response& response,
                     std::optional<db::ForestId> forest) {
@@ -62,7 +61,7 @@ void send_plan_page(RouteContext& context,
     filter.status = query_status(request);
     filter.limit = query_limit(request);
     filter.cursor = query_cursor(request);
-    const auto page = db::JobStore(context.connections.get()).list(filter);
+    const auto page = db::JobStore(context.connection()).list(filter);
     nlohmann::json items = nlohmann::json::array();
     for (const auto& job : page.items) items.push_back(job_summary(job));
     send_json(response, 200, page_document(std::move(items), page.next_cursor));
@@ -90,16 +89,19 @@ void require_fleet_planner(const solver::Forest& forest, solver::Algorithm algor
 
 }  // namespace
 
-void create_plan(RouteContext& context, const Request& request, Response& response) {
+void create_plan(RequestContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
     if (!request.body.empty()) require_media_type(request, {"application/json"});
     const api::PlanRequest plan_request = api::parse_plan_request(request.body, context.config.plan);
     const auto key = idempotency_key(request);
 
-    auto& connection = context.connections.get();
+    auto& connection = context.connection();
     db::ForestStore forests(connection);
     db::JobStore jobs(connection);
     db::Transaction transaction(connection);
+    // One plan per idempotency key and a true queue count also with several replicas:
+    // requests for this forest take turns from here to the commit.
+    forests.lock(id);
     const auto stored = forests.get(id);
     db::CreatedJob created;
     if (auto earlier = key ? jobs.find_by_idempotency_key(id, *key) : std::nullopt) {
@@ -139,14 +141,14 @@ void create_plan(RouteContext& context, const Request& request, Response& respon
     send_job(response, 202, job);
 }
 
-void list_forest_plans(RouteContext& context, const Request& request, Response& response) {
+void list_forest_plans(RequestContext& context, const Request& request, Response& response) {
     const auto id = forest_id(request);
-    if (!db::ForestStore(context.connections.get()).exists(id))
+    if (!db::ForestStore(context.connection()).exists(id))
         throw db::NotFound("forest " + std::to_string(db::raw(id)));
     send_plan_page(context, request, response, id);
 }
 
-void list_plans(RouteContext& context, const Request& request, Response& response) {
+void list_plans(RequestContext& context, const Request& request, Response& response) {
     const auto forest = query_integer(request, "forest_id");
     send_plan_page(context, request, response,
                    forest ? std::optional<db::ForestId>(db::ForestId{*forest}) : std::nullopt);
@@ -154,7 +156,7 @@ void list_plans(RouteContext& context, const Request& request, Response& respons
 
 // A finished plan never changes: its document is served from the cache when it is there,
 // with an ETag, and as 304 to a client that has it.
-void get_plan(RouteContext& context, const Request& request, Response& response) {
+void get_plan(RequestContext& context, const Request& request, Response& response) {
     const db::JobId id = plan_id(request);
     if (context.plans)
         if (const auto cached = context.plans->find(id)) {
@@ -162,7 +164,7 @@ void get_plan(RouteContext& context, const Request& request, Response& response)
             return;
         }
     const std::uint64_t epoch = context.plans ? context.plans->epoch() : 0;
-    const db::Job job = db::JobStore(context.connections.get()).get(id, false);
+    const db::Job job = db::JobStore(context.connection()).get(id, false);
     if (!db::is_terminal(job.status)) {
         response.set_header("Cache-Control", "no-cache");
         send_job(response, 200, job);
@@ -175,9 +177,9 @@ void get_plan(RouteContext& context, const Request& request, Response& response)
     send_immutable(request, response, document->body, "application/json", document->etag);
 }
 
-void cancel_plan(RouteContext& context, const Request& request, Response& response) {
+void cancel_plan(RequestContext& context, const Request& request, Response& response) {
     const auto id = plan_id(request);
-    auto& connection = context.connections.get();
+    auto& connection = context.connection();
     const db::CancelResult result = context.queue.cancel(connection, id);
     const db::Job job = db::JobStore(connection).get(id);
     switch (result) {
@@ -199,7 +201,7 @@ void cancel_plan(RouteContext& context, const Request& request, Response& respon
                                                                : "finished (" + std::string(db::to_string(job.status)) + ")"));
 }
 
-void plan_geojson(RouteContext& context, const Request& request, Response& response) {
+void plan_geojson(RequestContext& context, const Request& request, Response& response) {
     api::GeoLayer layer = api::GeoLayer::all;
     if (request.has_param("layer")) {
         const std::string name = request.get_param_value("layer");
@@ -207,7 +209,7 @@ void plan_geojson(RouteContext& context, const Request& request, Response& respo
         else if (name == "sorties") layer = api::GeoLayer::sorties;
         else if (name != "all") throw BadQueryParameter("query parameter 'layer' must be points, sorties or all");
     }
-    const db::Job job = db::JobStore(context.connections.get()).get(plan_id(request));
+    const db::Job job = db::JobStore(context.connection()).get(plan_id(request));
     const StoredPlan finished = stored_plan(job);
     nlohmann::json collection = api::plan_to_geojson(finished.forest, finished.plan, layer);
     collection["plan_id"] = db::raw(job.id);
@@ -220,9 +222,9 @@ void plan_geojson(RouteContext& context, const Request& request, Response& respo
     send_immutable(request, response, std::move(body), "application/geo+json", etag);
 }
 
-void plan_convergence(RouteContext& context, const Request& request, Response& response) {
+void plan_convergence(RequestContext& context, const Request& request, Response& response) {
     const auto id = plan_id(request);
-    db::JobStore jobs(context.connections.get());
+    db::JobStore jobs(context.connection());
     const db::Job job = jobs.get(id);
     const auto best_km = jobs.convergence(id);
     nlohmann::json document = {{"plan_id", db::raw(id)},

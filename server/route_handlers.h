@@ -7,37 +7,37 @@
 namespace lookout::server {
 
 // forest_routes.cpp
-void list_forests(RouteContext&, const Request&, Response&);
-void create_forest(RouteContext&, const Request&, Response&);
-void get_forest(RouteContext&, const Request&, Response&);
-void patch_forest(RouteContext&, const Request&, Response&);
-void delete_forest(RouteContext&, const Request&, Response&);
-void list_points(RouteContext&, const Request&, Response&);
-void create_point(RouteContext&, const Request&, Response&);
-void get_point(RouteContext&, const Request&, Response&);
-void patch_point(RouteContext&, const Request&, Response&);
-void delete_point(RouteContext&, const Request&, Response&);
-void forest_geojson(RouteContext&, const Request&, Response&);
+void list_forests(RequestContext&, const Request&, Response&);
+void create_forest(RequestContext&, const Request&, Response&);
+void get_forest(RequestContext&, const Request&, Response&);
+void patch_forest(RequestContext&, const Request&, Response&);
+void delete_forest(RequestContext&, const Request&, Response&);
+void list_points(RequestContext&, const Request&, Response&);
+void create_point(RequestContext&, const Request&, Response&);
+void get_point(RequestContext&, const Request&, Response&);
+void patch_point(RequestContext&, const Request&, Response&);
+void delete_point(RequestContext&, const Request&, Response&);
+void forest_geojson(RequestContext&, const Request&, Response&);
 
 // fleet_routes.cpp
-void list_bases(RouteContext&, const Request&, Response&);
-void create_base(RouteContext&, const Request&, Response&);
-void get_base(RouteContext&, const Request&, Response&);
-void patch_base(RouteContext&, const Request&, Response&);
-void delete_base(RouteContext&, const Request&, Response&);
-void list_zones(RouteContext&, const Request&, Response&);
-void create_zone(RouteContext&, const Request&, Response&);
-void get_zone(RouteContext&, const Request&, Response&);
-void patch_zone(RouteContext&, const Request&, Response&);
-void delete_zone(RouteContext&, const Request&, Response&);
+void list_bases(RequestContext&, const Request&, Response&);
+void create_base(RequestContext&, const Request&, Response&);
+void get_base(RequestContext&, const Request&, Response&);
+void patch_base(RequestContext&, const Request&, Response&);
+void delete_base(RequestContext&, const Request&, Response&);
+void list_zones(RequestContext&, const Request&, Response&);
+void create_zone(RequestContext&, const Request&, Response&);
+void get_zone(RequestContext&, const Request&, Response&);
+void patch_zone(RequestContext&, const Request&, Response&);
+void delete_zone(RequestContext&, const Request&, Response&);
 
 // plan_routes.cpp
-void create_plan(RouteContext&, const Request&, Response&);
-void list_forest_plans(RouteContext&, const Request&, Response&);
-void list_plans(RouteContext&, const Request&, Response&);
-void get_plan(RouteContext&, const Request&, Response&);
-void cancel_plan(RouteContext&, const Request&, Response&);
-void plan_geojson(RouteContext&, const Request&, Response&);
-void plan_convergence(RouteContext&, const Request&, Response&);
+void create_plan(RequestContext&, const Request&, Response&);
+void list_forest_plans(RequestContext&, const Request&, Response&);
+void list_plans(RequestContext&, const Request&, Response&);
+void get_plan(RequestContext&, const Request&, Response&);
+void cancel_plan(RequestContext&, const Request&, Response&);
+void plan_geojson(RequestContext&, const Request&, Response&);
+void plan_convergence(RequestContext&, const Request&, Response&);
 
 }  // namespace lookout::server

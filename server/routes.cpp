@@ -10,23 +10,25 @@
 #include "server/jobs/job_queue.h"
 #include "server/build_info.h"
 #include "server/route_handlers.h"
-#include "server/http/thread_connections.h"
 
 namespace lookout::server {
 namespace {
 
-void health(RouteContext& context, const Request&, Response& response) {
-    db::JobStore jobs(context.connections.get());
+// Reads the queue through the database, so a load balancer that asks it also learns
+// whether this replica reaches its database (503 when not).
+void health(RequestContext& context, const Request&, Response& response) {
+    db::JobStore jobs(context.connection());
     send_json(response, 200,
               {{"status", "ok"},
                {"version", version()},
+               {"database", context.database_backend},
                {"queue_depth", jobs.count_queued()},
                {"running", context.queue.running()},
                {"workers", context.queue.workers()},
                {"max_queue", context.config.max_queue}});
 }
 
-void openapi(RouteContext&, const Request&, Response& response) {
+void openapi(RequestContext&, const Request&, Response& response) {
     send_text(response, 200, std::string(openapi_yaml()), "application/yaml");
 }
 
@@ -96,10 +98,7 @@ std::vector<RouteInfo> route_table() {
 void register_routes(Router& router, RouteContext& context) {
     std::map<std::string, std::set<std::string>> methods_of;  // path -> methods
     for (const auto& route : kRoutes) {
-        router.add(route.method, to_pattern(route.path),
-                   [&context, handler = route.handler](const Request& request, Response& response) {
-                       handler(context, request, response);
-                   });
+        router.add(route.method, to_pattern(route.path), bind_handler(context, route.handler));
         methods_of[route.path].insert(route.method);
     }
     // A known path with another method is 405 with Allow, not httplib's 404.

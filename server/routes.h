@@ -1,31 +1,75 @@
 #pragma once
 // The REST API v1: the table of routes and their registration on the transport.
 
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "db/pool.h"
 #include "server/http/exchange.h"
 
 namespace lookout::server {
 
 class JobQueue;
 class PlanCache;
-class ThreadConnections;
 struct Config;
 
-// What every handler may use. Handlers parse (api), read and write (db) and render
-// (api); they never solve.
+// What the handlers share for the life of the server. Handlers parse (api), read and
+// write (db) and render (api); they never solve.
 struct RouteContext {
     const Config& config;
-    ThreadConnections& connections;
+    db::ConnectionPool& connections;
     JobQueue& queue;
     // Finished plan documents kept in memory; null: every GET reads the database.
     std::shared_ptr<PlanCache> plans;
+    // How long a request waits for a free database connection before it is answered
+    // 503 (the database busy): the HTTP threads outnumber the connections.
+    std::chrono::milliseconds connection_wait{5000};
+    // "sqlite" or "postgresql", as /v1/health reports it.
+    const char* database_backend = "sqlite";
+};
+
+// One request's view: the shared parts, and one database connection, taken from the
+// pool when the handler first asks and given back when the request ends. A request
+// never holds two, so no number of concurrent requests can deadlock a small pool.
+class RequestContext {
+  public:
+    explicit RequestContext(RouteContext& shared)
+        : config(shared.config),
+          queue(shared.queue),
+          plans(shared.plans),
+          database_backend(shared.database_backend),
+          shared_(shared) {}
+
+    const Config& config;
+    JobQueue& queue;
+    const std::shared_ptr<PlanCache>& plans;
+    const char* const database_backend;
+
+    // Throws db::Error (busy: none free in time; storage unavailable: the database
+    // cannot be reached), which the error mapping answers with 503 and Retry-After.
+    db::Connection& connection() {
+        if (!connection_) connection_.emplace(shared_.connections.acquire(shared_.connection_wait));
+        return **connection_;
+    }
+
+  private:
+    RouteContext& shared_;
+    std::optional<db::PooledConnection> connection_;
 };
 
 // A route's handler.
-using Handler = void (*)(RouteContext&, const Request&, Response&);
+using Handler = void (*)(RequestContext&, const Request&, Response&);
+
+// The transport's handler for one route: a RequestContext around the call.
+inline ExchangeHandler bind_handler(RouteContext& context, Handler handler) {
+    return [&context, handler](const Request& request, Response& response) {
+        RequestContext scope(context);
+        handler(scope, request, response);
+    };
+}
 
 // A registered route: method and path as openapi.yaml spells them ("/v1/forests/{id}").
 struct RouteInfo {

@@ -17,7 +17,6 @@
 #include "server/http/http_support.h"
 #include "server/jobs/snapshot.h"
 #include "server/static_assets.h"
-#include "server/http/thread_connections.h"
 
 namespace lookout::server {
 namespace {
@@ -36,8 +35,8 @@ struct LoadedPlan {
     solver::Plan plan;
 };
 
-LoadedPlan load_plan(RouteContext& context, const Request& request) {
-    db::Job job = db::JobStore(context.connections.get()).get(plan_id(request));
+LoadedPlan load_plan(RequestContext& context, const Request& request) {
+    db::Job job = db::JobStore(context.connection()).get(plan_id(request));
     StoredPlan stored = stored_plan(job);
     return {std::move(job), std::move(stored.forest), std::move(stored.plan)};
 }
@@ -95,23 +94,23 @@ void send_asset(Response& response, std::string_view name) {
     send_text(response, 200, std::string(it->body), content_type_of(name));
 }
 
-void dashboard(RouteContext&, const Request&, Response& response) {
+void dashboard(RequestContext&, const Request&, Response& response) {
     send_asset(response, "index.html");
 }
 
-void static_file(RouteContext&, const Request& request, Response& response) {
+void static_file(RequestContext&, const Request& request, Response& response) {
     send_asset(response, request.path_capture(1));
 }
 
-void route_svg(RouteContext& context, const Request& request, Response& response) {
+void route_svg(RequestContext& context, const Request& request, Response& response) {
     const LoadedPlan stored = load_plan(context, request);
     send_picture(request, response, &stored.job, api::route_svg(stored.forest, stored.plan));
 }
 
 // Also while the plan runs: the history so far.
-void convergence_svg(RouteContext& context, const Request& request, Response& response) {
+void convergence_svg(RequestContext& context, const Request& request, Response& response) {
     const auto id = plan_id(request);
-    db::JobStore jobs(context.connections.get());
+    db::JobStore jobs(context.connection());
     const db::Job job = jobs.get(id);
     const std::string title = "Plan " + std::to_string(db::raw(id)) + " (" + job.algorithm + ", seed " +
                               std::to_string(job.seed) + "): best total km per generation";
@@ -120,8 +119,8 @@ void convergence_svg(RouteContext& context, const Request& request, Response& re
     send_picture(request, response, &job, api::convergence_svg(jobs.convergence(id), title, bounds));
 }
 
-void map_svg(RouteContext& context, const Request& request, Response& response) {
-    const db::StoredForest stored = db::ForestStore(context.connections.get()).get(forest_id(request));
+void map_svg(RequestContext& context, const Request& request, Response& response) {
+    const db::StoredForest stored = db::ForestStore(context.connection()).get(forest_id(request));
     send_picture(request, response, nullptr, api::forest_svg(stored.forest));
 }
 
@@ -144,7 +143,7 @@ std::pair<int, int> sortie_of(const Request& request, const LoadedPlan& stored) 
     return {static_cast<int>(round), static_cast<int>(sortie)};
 }
 
-void mission_plan(RouteContext& context, const Request& request, Response& response) {
+void mission_plan(RequestContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     if (!geo::has_place_on_earth(stored.forest)) throw api::MissionNeedsWgs84(stored.forest, "A QGroundControl plan");
@@ -153,7 +152,7 @@ void mission_plan(RouteContext& context, const Request& request, Response& respo
                   api::kQgcPlanContentType, api::mission_file_name(stored.forest, round, sortie, "plan"));
 }
 
-void mission_waypoints(RouteContext& context, const Request& request, Response& response) {
+void mission_waypoints(RequestContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     if (!geo::has_place_on_earth(stored.forest)) throw api::MissionNeedsWgs84(stored.forest, "A QGC WPL waypoint file");
@@ -162,7 +161,7 @@ void mission_waypoints(RouteContext& context, const Request& request, Response& 
                   api::kWaypointsContentType, api::mission_file_name(stored.forest, round, sortie, "waypoints"));
 }
 
-void mission_kmz(RouteContext& context, const Request& request, Response& response) {
+void mission_kmz(RequestContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     if (!geo::has_place_on_earth(stored.forest)) throw api::MissionNeedsWgs84(stored.forest, "A DJI WPML mission");
@@ -171,7 +170,7 @@ void mission_kmz(RouteContext& context, const Request& request, Response& respon
                   api::mission_file_name(stored.forest, round, sortie, "kmz"));
 }
 
-void route_kml(RouteContext& context, const Request& request, Response& response) {
+void route_kml(RequestContext& context, const Request& request, Response& response) {
     const api::MissionOptions options = mission_options(request);
     const LoadedPlan stored = load_plan(context, request);
     const std::string file = api::file_stem(stored.forest) + "-plan" + std::to_string(db::raw(stored.job.id)) + ".kml";
@@ -238,10 +237,7 @@ std::vector<RouteInfo> view_route_table() {
 
 void register_view_routes(Router& router, RouteContext& context, const ViewOptions& options) {
     for (const auto& route : kViewRoutes) {
-        router.add("GET", route.pattern, [&context, handler = route.handler](const Request& request,
-                                                                      Response& response) {
-            handler(context, request, response);
-        });
+        router.add("GET", route.pattern, bind_handler(context, route.handler));
         const auto refuse = [](const Request&, Response&) { throw MethodNotAllowed("GET, HEAD"); };
         router.add("POST", route.pattern, refuse);
         router.add("PUT", route.pattern, refuse);

@@ -88,3 +88,17 @@ endforeach()
 add_test(NAME gis_qgis_check
     COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/gis/qgis_check.py $<TARGET_FILE:lookout>)
 set_tests_properties(gis_qgis_check PROPERTIES LABELS gis SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The HTTP integration tests once more on PostgreSQL (tests/support/test_server.h reads
+# LOOKOUT_TEST_BACKEND). gtest_discover_tests splits list-valued PROPERTIES (two labels,
+# two variables) into words, so they are set by an include file ctest reads after the
+# discovered list.
+if(TARGET server_tests)
+    gtest_discover_tests(server_tests TEST_PREFIX "postgresql." TEST_LIST server_tests_postgresql DISCOVERY_TIMEOUT 60)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/server_tests_postgresql.cmake
+        "foreach(test IN LISTS server_tests_postgresql)\n"
+        "  set_tests_properties(\${test} PROPERTIES LABELS [==[server;postgres]==] FIXTURES_REQUIRED postgres\n"
+        "    ENVIRONMENT [==[LOOKOUT_TEST_BACKEND=postgresql;LOOKOUT_TEST_POSTGRES_DIR=${LOOKOUT_TEST_POSTGRES_DIR}]==])\n"
+        "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/server_tests_postgresql.cmake)
+endif()

@@ -1,5 +1,5 @@
 # The HTTP transport: the hardened httplib server, the request guard, API keys, the one
-# place that maps exceptions to problem+json, and the per-thread database connections.
+# place that maps exceptions to problem+json.
 file(GLOB LOOKOUT_SERVER_HTTP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(lookout_server_http STATIC ${LOOKOUT_SERVER_HTTP_SOURCES})
 add_library(lookout::server_http ALIAS lookout_server_http)

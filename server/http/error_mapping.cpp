@@ -6,7 +6,7 @@
 
 #include "api/mission.h"
 #include "db/forest_store.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "server/http/errors.h"
 #include "server/http/http_support.h"
 #include "solver/instance.h"
@@ -15,9 +15,11 @@ namespace lookout::server {
 namespace {
 
 // Seconds a client waits before retrying a write the storage refused: long enough for
-// an operator or a cleanup to free space or fix permissions, short enough to recover
-// by itself soon after.
-constexpr int kStorageRetryAfterS = 30;
+// an operator or a cleanup to free space, short enough to recover by itself soon after.
+constexpr int kStorageFullRetryAfterS = 30;
+// A database that cannot be reached or written: a database server restarting (or
+// failing over) is back within seconds, and a retry costs only a quick 503.
+constexpr int kStorageUnavailableRetryAfterS = 5;
 
 const char* title_of(int status) {
     switch (status) {
@@ -116,14 +118,17 @@ MappedError map_exception(std::exception_ptr error, bool* internal) {
             return mapped;
         }
         if (e.is_storage_full() || e.is_storage_unavailable()) {
-            // Not a bug of ours but the operator's to fix; the log says which file and
-            // which OS error, the client only that the storage refused and when to retry.
+            // Not a bug of ours but the operator's to fix; the log says which file or
+            // server and which error, the client only that the storage refused and when
+            // to retry.
             spdlog::error("storage: {}", e.what());
-            MappedError mapped = e.is_storage_full()
-                                     ? plain(507, "storage full: the server has no space left to store this; retry later")
-                                     : plain(503, "storage unavailable: the database cannot be written now; retry later");
-            mapped.problem.title = e.is_storage_full() ? "Storage full" : "Storage unavailable";
-            mapped.headers.emplace_back("Retry-After", std::to_string(kStorageRetryAfterS));
+            const bool full = e.is_storage_full();
+            MappedError mapped =
+                full ? plain(507, "storage full: the server has no space left to store this; retry later")
+                     : plain(503, "storage unavailable: the database cannot be reached or written now; retry later");
+            mapped.problem.title = full ? "Storage full" : "Storage unavailable";
+            mapped.headers.emplace_back("Retry-After",
+                                        std::to_string(full ? kStorageFullRetryAfterS : kStorageUnavailableRetryAfterS));
             return mapped;
         }
         if (internal) *internal = true;

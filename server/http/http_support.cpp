@@ -4,7 +4,7 @@
 #include <cctype>
 #include <charconv>
 
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "server/http/errors.h"
 
 namespace lookout::server {

@@ -1,11 +1,15 @@
 #include "server/jobs/job_queue.h"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <climits>
+#include <cstdio>
 #include <thread>
 
 #include "api/problem.h"
+#include "server/jobs/backoff.h"
 #include "server/jobs/run_job.h"
 #include "solver/instance.h"
 
@@ -13,17 +17,21 @@ namespace lookout::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
 
 // How long an idle worker sleeps before looking at the table again on its own, in case
-// a job was queued by something that did not notify (another process, a re-queue).
-constexpr std::chrono::milliseconds kIdlePoll{1000};
+// a job was queued by something that did not wake it (a lost notification).
+constexpr milliseconds kIdlePoll{2000};
 
 // Backoff between attempts at a job's final write: short first (a writer's transaction
 // is milliseconds), then at most a few seconds apart.
-constexpr std::chrono::milliseconds kFirstRetry{25};
-constexpr std::chrono::milliseconds kMaxRetry{2000};
+constexpr milliseconds kFirstRetry{25};
+constexpr milliseconds kMaxRetry{2000};
+// Between claims while the database fails: no tight loop against a server that is down.
+constexpr milliseconds kFirstClaimRetry{100};
+constexpr milliseconds kMaxClaimRetry{5000};
 // A shutdown still gives the write that puts a job back to queued this long.
-constexpr std::chrono::milliseconds kReleaseWindow{2000};
+constexpr milliseconds kReleaseWindow{2000};
 
 // What a failed job shows its client: our own messages about the request, never the
 // text of an unexpected exception (that goes to the log).
@@ -38,23 +46,31 @@ std::string public_reason(const std::exception& error) {
     return "internal error while solving; see the server log";
 }
 
-// Sleeps for `delay` unless `stop` is requested first; false when it was.
-bool sleep_unless_stopped(std::stop_token stop, std::chrono::milliseconds delay) {
-    std::mutex mutex;
-    std::condition_variable_any woken;
-    std::unique_lock lock(mutex);
-    woken.wait_for(lock, stop, delay, [] { return false; });
-    return !stop.stop_requested();
-}
-
 const char* ending_name(int ending) {
     static const char* const names[] = {"result", "failure", "return to the queue"};
     return names[ending];
 }
 
+bool is_unreachable(const std::exception& error) {
+    const auto* db_error = dynamic_cast<const db::Error*>(&error);
+    return db_error && db_error->is_storage_unavailable();
+}
+
 }  // namespace
 
-JobQueue::JobQueue(JobQueueOptions options) : options_(std::move(options)) {}
+std::string lease_owner() {
+    char host[HOST_NAME_MAX + 1] = {};
+    if (::gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown-host");
+    const auto started = std::chrono::duration_cast<milliseconds>(std::chrono::system_clock::now().time_since_epoch());
+    return std::string(host) + ":" + std::to_string(::getpid()) + ":" + std::to_string(started.count());
+}
+
+JobQueue::JobQueue(JobQueueOptions options)
+    : options_(std::move(options)),
+      outages_(db::redact_location(options_.database)),
+      keeper_(LeaseKeeperOptions{options_.database, options_.owner, options_.lease, options_.max_attempts}, outages_,
+              LeaseKeeperEvents{[this](bool many) { jobs_queued(many); },
+                                [this](const std::vector<db::JobId>& ids, bool ours) { stop_cancelled(ids, ours); }}) {}
 
 JobQueue::~JobQueue() { stop(); }
 
@@ -62,33 +78,44 @@ void JobQueue::start() {
     std::lock_guard lock(mutex_);
     if (!threads_.empty()) return;
     draining_ = false;
+    keeper_.start();
     for (int i = 0; i < options_.workers; ++i)
         threads_.emplace_back([this](std::stop_token stop) { work(stop); });
 }
 
-void JobQueue::notify() {
+void JobQueue::notify() { jobs_queued(false); }
+
+void JobQueue::jobs_queued(bool many) {
     {
         std::lock_guard lock(mutex_);
         ++notifications_;
     }
-    wake_.notify_one();
+    if (many)
+        wake_.notify_all();
+    else
+        wake_.notify_one();
 }
 
 db::CancelResult JobQueue::cancel(db::Connection& connection, db::JobId id) {
     // The database decides, without our lock: a claim is a database transaction too, so
-    // the job is either still queued (and never runs) or claimed (and stopped below).
+    // the job is either still queued (and never runs) or claimed (and stopped: here at
+    // once, or wherever it runs by its lease keeper).
     const db::CancelResult result = db::JobStore(connection).cancel(id);
-    if (result == db::CancelResult::stopping) {
-        std::lock_guard lock(mutex_);
+    if (result == db::CancelResult::stopping) stop_cancelled({id}, false);
+    return result;
+}
+
+void JobQueue::stop_cancelled(const std::vector<db::JobId>& ids, bool ours) {
+    std::lock_guard lock(mutex_);
+    for (const auto id : ids) {
         if (auto it = running_.find(id); it != running_.end()) {
             it->second->cancelled = true;
             it->second->stop.request_stop();
-        } else {
+        } else if (ours) {
             // Claimed by a worker that has not registered it yet; it looks here.
             cancelled_before_start_.insert(id);
         }
     }
-    return result;
 }
 
 int JobQueue::running() const {
@@ -114,6 +141,8 @@ void JobQueue::stop(std::chrono::milliseconds grace) {
     }
     for (auto& thread : threads_) thread.request_stop();
     for (auto& thread : threads_) thread.join();
+    // Last: the leases stay renewed while the workers finish or release their jobs.
+    keeper_.stop();
     std::lock_guard lock(mutex_);
     threads_.clear();
 }
@@ -152,38 +181,61 @@ bool JobQueue::cancelled_by_client(const RunningJob& running) const {
     return running.cancelled;
 }
 
-void JobQueue::work(std::stop_token stop) {
-    // Nothing escapes a worker thread: every failure is logged and, where a job is
-    // concerned, stored with it.
-    std::unique_ptr<db::Connection> connection;
-    try {
-        connection = std::make_unique<db::Connection>(options_.db_path);
-    } catch (const std::exception& e) {
-        spdlog::critical("worker cannot open {}: {}", options_.db_path, e.what());
+bool JobQueue::lease_lost(const RunningJob& running) const {
+    std::lock_guard lock(mutex_);
+    return running.lease_lost;
+}
+
+void JobQueue::make_usable(std::unique_ptr<db::Connection>& connection) const {
+    if (!connection)
+        connection = std::make_unique<db::Connection>(options_.database);
+    else if (connection->needs_reopen() && connection->idle())
+        connection->reopen();
+}
+
+void JobQueue::note_failure(const std::exception& error, const char* what, std::int64_t plan) {
+    if (is_unreachable(error)) {
+        outages_.lost(error.what());
         return;
     }
-    db::JobStore store(*connection);
+    if (plan)
+        spdlog::warn("plan {}: {}: {}", plan, what, error.what());
+    else
+        spdlog::warn("worker: {}: {}", what, error.what());
+}
+
+void JobQueue::work(std::stop_token stop) {
+    // Nothing escapes a worker thread: every failure is logged and, where a job is
+    // concerned, stored with it. The connection is opened (again) when needed, so a
+    // database that is away at first or restarts later costs waits, not the worker.
+    std::unique_ptr<db::Connection> connection;
+    Backoff backoff(kFirstClaimRetry, kMaxClaimRetry);
     std::uint64_t seen = 0;
     bool idle = false;  // whatever is queued already is claimed at once
     while (wait_for_work(stop, seen, idle)) {
         std::optional<db::Job> job;
         try {
-            // BEGIN IMMEDIATE may wait out another writer's busy timeout: outside mutex_.
-            job = store.claim_next(options_.owner, options_.lease);
+            make_usable(connection);
+            // A claim may wait out another writer's lock: outside mutex_.
+            job = db::JobStore(*connection).claim_next(options_.owner, options_.lease);
+            outages_.reachable();
+            backoff.reset();
         } catch (const std::exception& e) {
-            spdlog::error("worker cannot claim a plan: {}", e.what());
-            idle = true;
+            note_failure(e, "cannot claim a plan");
+            if (!sleep_unless_stopped(stop, backoff.next())) break;
+            idle = false;  // claim again right after the pause
             continue;
         }
         idle = !job;
         if (!job) continue;
         const auto running = register_running(*job);
-        run_claimed(store, *job, *running, stop);
+        run_claimed(*connection, *job, *running, stop);
         unregister_running(job->id);
     }
 }
 
-void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& running, std::stop_token worker_stop) {
+void JobQueue::run_claimed(db::Connection& connection, const db::Job& job, RunningJob& running,
+                           std::stop_token worker_stop) {
     const auto id = db::raw(job.id);
     const auto started = Clock::now();
     const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
@@ -194,7 +246,7 @@ void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& 
     }
     if (stopping) {
         // Claimed while the server began to stop: it goes back untouched.
-        settle(store, job, running, worker_stop, Ending::release, {}, {});
+        settle(connection, job, running, worker_stop, Ending::release, {}, {});
         return;
     }
     spdlog::info("plan {} running: algorithm={} seed={} attempt={}", id, job.algorithm, job.seed, job.attempts);
@@ -202,15 +254,25 @@ void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& 
     std::stop_callback on_shutdown(worker_stop, [&running] { running.stop.request_stop(); });
 
     auto last_write = started;
+    db::JobStore store(connection);
     auto on_progress = [&](const solver::Progress& progress) {
         const auto now = Clock::now();
         if (now - last_write < options_.progress_interval) return;
         last_write = now;
         try {
-            store.record_progress(job.id, options_.owner, to_job_progress(progress), options_.lease);
+            if (connection.needs_reopen() && connection.idle()) connection.reopen();
+            if (!store.record_progress(job.id, options_.owner, to_job_progress(progress), options_.lease)) {
+                // Our lease ran out and another replica re-queued or took the job: it is
+                // theirs now, and this run's result would only be refused.
+                std::lock_guard lock(mutex_);
+                running.lease_lost = true;
+                running.stop.request_stop();
+                return;
+            }
+            outages_.reachable();
         } catch (const std::exception& e) {
-            // Progress is advisory; a busy database must not end the run.
-            spdlog::warn("plan {}: progress not stored: {}", id, e.what());
+            // Progress is advisory; a busy or absent database must not end the run.
+            note_failure(e, "progress not stored", id);
         }
     };
 
@@ -219,16 +281,20 @@ void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& 
         outcome = run_job(job, running.stop.get_token(), on_progress);
     } catch (const std::exception& e) {
         spdlog::error("plan {} failed after {:.2f} s: {}", id, seconds(), e.what());
-        settle(store, job, running, worker_stop, Ending::fail, {}, public_reason(e));
+        settle(connection, job, running, worker_stop, Ending::fail, {}, public_reason(e));
         return;
     } catch (...) {
         // Not a std::exception: nothing to say about it but that it happened.
         spdlog::error("plan {} failed after {:.2f} s: unknown exception", id, seconds());
-        settle(store, job, running, worker_stop, Ending::fail, {}, "internal error while solving; see the server log");
+        settle(connection, job, running, worker_stop, Ending::fail, {}, "internal error while solving; see the server log");
+        return;
+    }
+    if (lease_lost(running)) {
+        spdlog::warn("plan {}: lease lost to another replica after {:.2f} s; this run is dropped", id, seconds());
         return;
     }
     if (!cancelled_by_client(running) && worker_stop.stop_requested() && outcome.partial) {
-        settle(store, job, running, worker_stop, Ending::release, {}, {});
+        settle(connection, job, running, worker_stop, Ending::release, {}, {});
         return;
     }
     const double solve_seconds = seconds();
@@ -236,7 +302,8 @@ void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& 
     const auto best_km = outcome.progress.best_km.value_or(0);
     const int generations = outcome.progress.generation;
     const bool kept = outcome.result_json.has_value();
-    settle(store, job, running, worker_stop, Ending::finish, std::move(outcome), {});
+    settle(connection, job, running, worker_stop, Ending::finish, std::move(outcome), {});
+    if (lease_lost(running)) return;
     if (cancelled_by_client(running))
         spdlog::info("plan {} cancelled after {:.2f} s, best-so-far kept: {}", id, solve_seconds, kept ? "yes" : "no");
     else if (!partial)
@@ -244,85 +311,96 @@ void JobQueue::run_claimed(db::JobStore& store, const db::Job& job, RunningJob& 
                      generations);
 }
 
-void JobQueue::settle(db::JobStore& store, const db::Job& job, const RunningJob& running, std::stop_token worker_stop,
-                      Ending ending, db::JobOutcome outcome, std::string reason) {
+void JobQueue::settle(db::Connection& connection, const db::Job& job, RunningJob& running,
+                      std::stop_token worker_stop, Ending ending, db::JobOutcome outcome, std::string reason) {
     const auto id = db::raw(job.id);
     const auto started = Clock::now();
     // Until a shutdown, putting the job back to queued is tried for as long as it takes:
-    // it is the last true state left, and meanwhile running() counts the job.
+    // it is the last true state left, and meanwhile running() counts the job (and the
+    // lease keeper keeps its lease, so no other replica runs it twice).
     const auto window = [&](Ending e) {
         return e == Ending::release ? Clock::time_point::max() : Clock::now() + options_.store_window;
     };
     auto deadline = window(ending);
-    auto delay = kFirstRetry;
-    bool last_busy = false;
+    Backoff backoff(kFirstRetry, kMaxRetry);
+    bool database_away = false;  // busy or unreachable, as opposed to full or broken
+    bool unreachable = false;
     std::string last_error;
+    db::JobStore store(connection);
     for (int attempt = 1;; ++attempt) {
+        bool ours = true;
         try {
+            if (connection.needs_reopen() && connection.idle()) connection.reopen();
             switch (ending) {
             case Ending::finish:
                 // A cancel that came while the result was being written still counts.
                 outcome.status = cancelled_by_client(running) ? db::JobStatus::cancelled : db::JobStatus::succeeded;
-                if (!store.finish(job.id, options_.owner, outcome))
-                    spdlog::warn("plan {} was no longer running when it finished; result dropped", id);
-                else if (attempt > 1)
+                ours = store.finish(job.id, options_.owner, outcome);
+                if (ours && attempt > 1)
                     spdlog::info("plan {}: result stored at attempt {}, {:.1f} s after the first", id, attempt,
                                  std::chrono::duration<double>(Clock::now() - started).count());
                 break;
             case Ending::fail:
-                store.fail(job.id, options_.owner, reason);
+                ours = store.fail(job.id, options_.owner, reason);
                 break;
             case Ending::release:
-                if (store.release(job.id, options_.owner))
-                    spdlog::info("plan {} queued again", id);
-                else
-                    spdlog::warn("plan {} was no longer running under this process; left as it is", id);
+                ours = store.release(job.id, options_.owner);
+                if (ours) spdlog::info("plan {} queued again", id);
                 break;
+            }
+            outages_.reachable();
+            if (!ours) {
+                spdlog::warn("plan {}: no longer ours to end (lease lost to another replica, or it ended); {} dropped",
+                             id, ending_name(static_cast<int>(ending)));
+                std::lock_guard lock(mutex_);
+                running.lease_lost = true;
             }
             return;
         } catch (const db::Error& e) {
-            last_busy = e.is_busy();
+            unreachable = e.is_storage_unavailable();
+            database_away = e.is_busy() || unreachable;
             last_error = e.what();
         } catch (const std::exception& e) {
             // Not the database: trying the same write again would fail the same way.
-            last_busy = false;
+            unreachable = database_away = false;
             last_error = e.what();
             if (ending != Ending::release) deadline = Clock::now();
         }
-        spdlog::warn("plan {}: {} not stored (attempt {}): {}", id, ending_name(static_cast<int>(ending)), attempt,
-                     last_error);
         const bool stopping = worker_stop.stop_requested();
+        // While the database is unreachable, one line per job and one per outage.
+        if (unreachable) outages_.lost(last_error);
+        if (attempt == 1 || !unreachable)
+            spdlog::warn("plan {}: {} not stored (attempt {}): {}", id, ending_name(static_cast<int>(ending)), attempt,
+                         last_error);
+        const auto delay = backoff.next();
         if (ending == Ending::release) {
-            // A shutdown leaves this write a short while, then the next start re-queues.
+            // A shutdown leaves this write a short while; then the lease runs out and a
+            // replica (or the next start) queues the job again.
             if (stopping) deadline = std::min(deadline, Clock::now() + kReleaseWindow);
             if (Clock::now() + delay < deadline) {
                 if (stopping)
                     std::this_thread::sleep_for(delay);
                 else
                     sleep_unless_stopped(worker_stop, delay);
-                delay = std::min(delay * 2, kMaxRetry);
                 continue;
             }
-            spdlog::error("plan {} left running in the database until the next start: {}", id, last_error);
+            spdlog::error("plan {} left running in the database until its lease runs out: {}", id, last_error);
             return;
         }
-        if (!stopping && Clock::now() + delay < deadline && sleep_unless_stopped(worker_stop, delay)) {
-            delay = std::min(delay * 2, kMaxRetry);
-            continue;
-        }
-        if (ending == Ending::finish && !worker_stop.stop_requested() && !last_busy) {
-            // Out of time with a storage error (disk full, read-only, I/O): say so. The
-            // result is lost; the same request can be sent again.
+        if (!stopping && Clock::now() + delay < deadline && sleep_unless_stopped(worker_stop, delay)) continue;
+        if (ending == Ending::finish && !worker_stop.stop_requested() && !database_away) {
+            // Out of time with a storage error (disk full, I/O): say so. The result is
+            // lost; the same request can be sent again.
             ending = Ending::fail;
             reason = "the plan was solved but its result could not be stored: " + last_error;
         } else {
-            // A lock held longer than the window, or a shutdown: the same seed gives the
-            // same plan again later.
+            // A lock held longer than the window, a database away, or a shutdown: the
+            // same seed gives the same plan again later, here or on another replica.
             ending = Ending::release;
         }
         spdlog::warn("plan {}: storing its {} instead", id, ending_name(static_cast<int>(ending)));
         deadline = window(ending);
-        delay = kFirstRetry;
+        backoff.reset();
     }
 }
 

@@ -23,7 +23,7 @@ TEST(Config, DefaultsMatchTheIssue) {
     const Config config = parse_config({}, env_of({}));
     EXPECT_EQ(config.host, "127.0.0.1");
     EXPECT_EQ(config.port, 8080);
-    EXPECT_EQ(config.db_path, "lookout.db");
+    EXPECT_EQ(config.database, "lookout.db");
     EXPECT_EQ(config.workers, 2);
     EXPECT_EQ(config.max_body_bytes, 8u * 1024 * 1024);
 }
@@ -33,14 +33,14 @@ TEST(Config, EnvironmentOverridesDefaultsAndArgumentsOverrideBoth) {
                              {"LOOKOUT_CORS_ORIGINS", "https://a.example, https://b.example"}});
     const Config from_env = parse_config({}, env);
     EXPECT_EQ(from_env.port, 9000);
-    EXPECT_EQ(from_env.db_path, "/data/x.db");
+    EXPECT_EQ(from_env.database, "/data/x.db");
     EXPECT_EQ(from_env.workers, 3);
     EXPECT_EQ(from_env.cors_origins, (std::vector<std::string>{"https://a.example", "https://b.example"}));
     const Config both = parse_config({"--port", "9100", "--workers=1", "--host", "0.0.0.0"}, env);
     EXPECT_EQ(both.port, 9100);
     EXPECT_EQ(both.workers, 1);
     EXPECT_EQ(both.host, "0.0.0.0");
-    EXPECT_EQ(both.db_path, "/data/x.db");
+    EXPECT_EQ(both.database, "/data/x.db");
 }
 
 TEST(Config, BadValuesAreUsageErrors) {
@@ -88,6 +88,58 @@ TEST(Config, ApiKeysFromAFileAndTheEnvironmentNeverLogged) {
     EXPECT_THROW(parse_config({}, env_of({{"LOOKOUT_API_KEYS", " , "}})), UsageError);
     std::ofstream(dir.file("empty")) << "# nobody\n";
     EXPECT_THROW(parse_config({"--api-key-file", dir.file("empty")}, env_of({})), UsageError);
+}
+
+TEST(Config, DatabaseIsAFileOrAPostgresUrlFromFlagOrEnvironment) {
+    EXPECT_EQ(parse_config({}, env_of({})).database, "lookout.db");
+    const auto env = env_of({{"LOOKOUT_DB", "postgresql://lookout@db.example:5432/lookout"}});
+    EXPECT_EQ(parse_config({}, env).database, "postgresql://lookout@db.example:5432/lookout");
+    // The flag wins over the environment, a file over a URL as well as the other way.
+    EXPECT_EQ(parse_config({"--db", "/data/x.db"}, env).database, "/data/x.db");
+    EXPECT_EQ(parse_config({"--db", "postgres://a@h/b"}, env_of({{"LOOKOUT_DB", "/data/x.db"}})).database,
+              "postgres://a@h/b");
+    try {
+        parse_config({"--db", ""}, env_of({}));
+        FAIL() << "an empty --db was taken";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find("postgresql://"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Config, PoolAndLeaseAreValidated) {
+    const Config defaults = parse_config({}, env_of({}));
+    EXPECT_EQ(defaults.db_pool, 8);
+    EXPECT_EQ(defaults.lease_ms, 30000);
+    const Config set = parse_config({"--db-pool", "3"}, env_of({{"LOOKOUT_LEASE_SECONDS", "6"}}));
+    EXPECT_EQ(set.db_pool, 3);
+    EXPECT_EQ(set.lease_ms, 6000);
+    EXPECT_EQ(parse_config({}, env_of({{"LOOKOUT_DB_POOL", "2"}})).db_pool, 2);
+    EXPECT_EQ(parse_config({"--lease-ms", "1500"}, env_of({})).lease_ms, 1500);
+    for (const auto& bad : std::vector<std::vector<std::string>>{{"--db-pool", "0"},
+                                                                 {"--db-pool", "many"},
+                                                                 {"--lease-seconds", "0"},
+                                                                 {"--lease-seconds", "1.5"},
+                                                                 {"--lease-seconds", "90000"},
+                                                                 {"--lease-seconds", "5", "--lease-ms", "5000"}}) {
+        try {
+            parse_config(bad, env_of({}));
+            FAIL() << bad[0] << " " << bad[1] << " was taken";
+        } catch (const UsageError& e) {
+            // The message names the option and what it takes.
+            EXPECT_NE(std::string(e.what()).find(bad[0] == "--db-pool" ? "--db-pool" : "--lease-"), std::string::npos)
+                << e.what();
+        }
+    }
+}
+
+TEST(Config, DescribeNeverShowsTheDatabasePassword) {
+    const Config config = parse_config(
+        {"--db", "postgresql://lookout:s3cret@db.example:5432/lookout?sslmode=require&password=s3cret"}, env_of({}));
+    const std::string line = describe(config);
+    EXPECT_EQ(line.find("s3cret"), std::string::npos) << line;
+    EXPECT_NE(line.find("db.example:5432/lookout"), std::string::npos) << line;
+    EXPECT_NE(line.find("db_pool=8"), std::string::npos) << line;
+    EXPECT_NE(describe(parse_config({"--db", "/data/x.db"}, env_of({}))).find("db=/data/x.db"), std::string::npos);
 }
 
 }  // namespace

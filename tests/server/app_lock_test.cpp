@@ -10,6 +10,7 @@ namespace lookout::testing {
 namespace {
 
 TEST(AppLock, SecondAppOnTheSameDatabaseIsRefused) {
+    LOOKOUT_SQLITE_ONLY("the <db>.lock file; replicas share a PostgreSQL database by design");
     TempDir dir;
     const std::string db_path = dir.file("lookout.db");
     auto first = std::make_unique<TestServer>(db_path);

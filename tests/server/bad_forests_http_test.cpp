@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_server.h"
 
@@ -70,7 +70,7 @@ std::vector<BadForest> bad_forests() {
 }
 
 int count_rows(const std::string& db_path, const char* table) {
-    db::Connection connection(db_path);
+    db::Connection connection(test_database(db_path));
     db::Statement query(connection, std::string("SELECT count(*) FROM ") + table);
     query.step();
     return query.column_int(0);
@@ -113,7 +113,7 @@ TEST(BadForestsHttp, InternalErrorsNeverLeakTheirText) {
     // Break the schema under the running server: the next write hits an SQLite error
     // whose message names the table.
     {
-        db::Connection connection(db_path);
+        db::Connection connection(test_database(db_path));
         connection.exec("DROP TABLE convergence; DROP TABLE plans");
     }
     auto result = client->Post("/v1/forests/" + std::to_string(forest) + "/plans", "{}", "application/json");

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "api/mission.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "server/http/errors.h"
 
 namespace lookout::server {

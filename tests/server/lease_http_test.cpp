@@ -2,8 +2,9 @@
 // with its progress writes, and gives it up when it ends.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_server.h"
 
@@ -17,7 +18,7 @@ struct Lease {
 };
 
 Lease lease_of(const std::string& db_path, std::int64_t plan) {
-    db::Connection connection(db_path);
+    db::Connection connection(test_database(db_path));
     db::Statement query(connection, "SELECT lease_owner, lease_until_ms FROM plans WHERE id = ?");
     query.bind(1, plan);
     if (!query.step()) return {};
@@ -43,7 +44,8 @@ TEST(Lease, RenewedWhileRunningAndReleasedAtTheEnd) {
         first = lease_of(db_path, plan);
     }
     ASSERT_TRUE(first.held) << "the plan never started";
-    EXPECT_EQ(first.owner.rfind("pid", 0), 0u) << first.owner;
+    // host:pid:start-ms: unique among replicas on several machines and across restarts.
+    EXPECT_NE(first.owner.find(":" + std::to_string(::getpid()) + ":"), std::string::npos) << first.owner;
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
     const Lease later = lease_of(db_path, plan);
     EXPECT_EQ(later.owner, first.owner);

@@ -4,7 +4,7 @@
 #include <set>
 #include <thread>
 
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_server.h"
 
@@ -16,7 +16,7 @@ std::string instance(const std::string& name) { return read_text(source_dir() / 
 std::string plan_url(std::int64_t id) { return "/v1/plans/" + std::to_string(id); }
 
 int count_rows(const std::string& db_path, const char* table) {
-    db::Connection connection(db_path);
+    db::Connection connection(test_database(db_path));
     db::Statement query(connection, std::string("SELECT count(*) FROM ") + table);
     query.step();
     return query.column_int(0);
@@ -361,7 +361,7 @@ TEST_F(PlansHttp, PlansLeftRunningByADeadProcessRunAgain) {
     server_.reset();
     {
         // What a kill -9 mid-run leaves behind: running, a stale lease, no result.
-        db::Connection connection(db_path_);
+        db::Connection connection(test_database(db_path_));
         db::Statement(connection,
                       "UPDATE plans SET status = 'running', result_json = NULL, finished_at = NULL, attempts = 1, "
                       "lease_until_ms = 1 WHERE id = ?")
@@ -399,7 +399,7 @@ TEST_F(PlansHttp, HundredPlansAtOnceAllFinishOnce) {
     auto page = body_json(client_->Get("/v1/plans?status=succeeded&limit=200"));
     EXPECT_EQ(page["items"].size(), 100u);
     for (const auto& plan : page["items"]) EXPECT_EQ(plan["attempts"], 1);
-    db::Connection connection(db_path_);
+    db::Connection connection(test_database(db_path_));
     db::Statement convergence(connection, "SELECT count(DISTINCT plan_id) FROM convergence");
     convergence.step();
     EXPECT_EQ(convergence.column_int(0), 100);

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "api/forest_json.h"
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "server/jobs/run_job.h"
 #include "tests/support/random_forest.h"
 

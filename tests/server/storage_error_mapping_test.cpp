@@ -6,7 +6,7 @@
 
 #include <cerrno>
 
-#include "db/sqlite.h"
+#include "db/connection.h"
 #include "server/http/error_mapping.h"
 
 namespace lookout::server {

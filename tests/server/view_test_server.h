@@ -15,14 +15,14 @@
 #include <vector>
 
 #include "db/migrations.h"
-#include "db/sqlite.h"
+#include "db/pool.h"
 #include "server/config.h"
 #include "server/http/error_mapping.h"
 #include "server/jobs/job_queue.h"
 #include "server/routes.h"
-#include "server/http/thread_connections.h"
 #include "server/view_routes.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_server.h"
 
 namespace lookout::testing {
 
@@ -32,15 +32,21 @@ class ViewServer {
         // As test_config: quiet unless LOOKOUT_TEST_LOG asks for more.
         const char* level = std::getenv("LOOKOUT_TEST_LOG");
         spdlog::set_level(spdlog::level::from_str(level ? level : "warn"));
-        config_.db_path = dir_.file("lookout.db");
+        config_.database = test_database(dir_.file("lookout.db"));
         {
-            db::Connection connection(config_.db_path);
+            db::Connection connection(config_.database);
             db::migrate(connection);
         }
-        connections_ = std::make_unique<server::ThreadConnections>(config_.db_path);
-        queue_ = std::make_unique<server::JobQueue>(server::JobQueueOptions{
-            config_.db_path, 1, std::chrono::milliseconds(100), std::chrono::milliseconds(30000), "view-test"});
-        context_ = std::make_unique<server::RouteContext>(server::RouteContext{config_, *connections_, *queue_, nullptr});
+        connections_ = std::make_unique<db::ConnectionPool>(config_.database, 4);
+        server::JobQueueOptions queue;
+        queue.database = config_.database;
+        queue.workers = 1;
+        queue.progress_interval = std::chrono::milliseconds(100);
+        queue.owner = server::lease_owner();
+        queue_ = std::make_unique<server::JobQueue>(std::move(queue));
+        context_ = std::make_unique<server::RouteContext>(
+            server::RouteContext{config_, *connections_, *queue_, nullptr, std::chrono::milliseconds(5000),
+                                 testing_postgres() ? "postgresql" : "sqlite"});
         server::install_error_mapping(http_);
         server::Router router(http_);
         server::register_routes(router, *context_);
@@ -67,7 +73,7 @@ class ViewServer {
   private:
     TempDir dir_;
     server::Config config_;
-    std::unique_ptr<server::ThreadConnections> connections_;
+    std::unique_ptr<db::ConnectionPool> connections_;
     std::unique_ptr<server::JobQueue> queue_;
     std::unique_ptr<server::RouteContext> context_;
     httplib::Server http_;

@@ -1,7 +1,8 @@
 #pragma once
-// A real App on a loopback port over a SQLite file, plus the client helpers the server
-// tests share. The App binds with bind_to_any_port and serves on its own thread;
-// the destructor stops it and joins.
+// A real App on a loopback port over a SQLite file, or a PostgreSQL database when
+// LOOKOUT_TEST_BACKEND=postgresql (the postgresql.* registration of server_tests), plus
+// the client helpers the server tests share. The App binds with bind_to_any_port and
+// serves on its own thread; the destructor stops it and joins.
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -19,7 +20,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -29,18 +32,48 @@
 
 #include "server/app.h"
 #include "server/config.h"
+#include "tests/support/postgres.h"
 #include "tests/support/validator.h"
 
 namespace lookout::testing {
 
 using nlohmann::json;
 
+// True when the server tests run against PostgreSQL (LOOKOUT_TEST_BACKEND=postgresql).
+inline bool testing_postgres() {
+    const char* backend = std::getenv("LOOKOUT_TEST_BACKEND");
+    return backend && std::string(backend) == "postgresql";
+}
+
+// The database behind a SQLite path a test chose: the file itself, or on PostgreSQL a
+// fresh database, the same one for the same path until the test process ends (a test
+// that restarts its server finds its data again; each test runs in a process of its own).
+inline std::string test_database(const std::string& sqlite_path) {
+    if (!testing_postgres()) return sqlite_path;
+    static std::mutex mutex;
+    static std::map<std::string, std::unique_ptr<PostgresDatabase>> databases;
+    std::lock_guard lock(mutex);
+    auto& database = databases[sqlite_path];
+    if (!database) database = std::make_unique<PostgresDatabase>();
+    return database->url();
+}
+
+// For a test that is about SQLite files by construction (the lock file, a read-only
+// file, a full disk): on PostgreSQL it skips, saying why.
+#define LOOKOUT_SQLITE_ONLY(why) \
+    if (::lookout::testing::testing_postgres()) GTEST_SKIP() << "about SQLite files only: " << why
+
+// For a test of replicas sharing one database, which only PostgreSQL allows: it runs in
+// the postgresql.* registration and skips in the SQLite one, saying so.
+#define LOOKOUT_POSTGRES_ONLY(why) \
+    if (!::lookout::testing::testing_postgres()) GTEST_SKIP() << "runs as postgresql.*: " << why
+
 // Settings for tests: any free port, quiet logs, fast progress writes.
 inline server::Config test_config(const std::string& db_path) {
     server::Config config;
     config.host = "127.0.0.1";
     config.port = 0;
-    config.db_path = db_path;
+    config.database = test_database(db_path);
     config.workers = 2;
     config.http_threads = 4;
     config.progress_interval_ms = 100;
