@@ -19,11 +19,15 @@ def free_port():
 
 
 class Service:
-    def __init__(self, binary, db_path, *extra):
+    """`db_path` is a SQLite file or a postgresql:// URL; the log goes to `log_path`
+    (default: next to the SQLite file; a URL needs one)."""
+
+    def __init__(self, binary, db_path, *extra, log_path=None):
         self.binary, self.db_path, self.extra = binary, db_path, list(extra)
         self.port = free_port()
         self.proc = None
-        self.log = open(db_path + ".log", "ab")
+        self.log_path = log_path or db_path + ".log"
+        self.log = open(self.log_path, "ab")
 
     def start(self, timeout=20):
         self.proc = subprocess.Popen(
@@ -33,7 +37,7 @@ class Service:
         deadline = time.time() + timeout
         while time.time() < deadline:
             if self.proc.poll() is not None:
-                raise RuntimeError(f"server exited with {self.proc.returncode}; log: {self.db_path}.log")
+                raise RuntimeError(f"server exited with {self.proc.returncode}; log: {self.log_path}")
             try:
                 status, _, _ = self.request("GET", "/v1/health", timeout=1)
                 if status == 200:
