@@ -7,9 +7,12 @@ LOOKOUT=${LOOKOUT:-$ROOT/build/lookout}
 SCRATCH=$(mktemp -d)
 SERVER_PIDS=()
 
+POSTGRES_DIR=""
+
 cleanup() {
     local status=$?
     for pid in "${SERVER_PIDS[@]}"; do kill "$pid" 2>/dev/null; wait "$pid" 2>/dev/null || true; done
+    [ -n "$POSTGRES_DIR" ] && "$ROOT/tests/support/postgres.sh" stop "$POSTGRES_DIR" || true
     rm -rf "$SCRATCH"
     exit "$status"
 }
@@ -24,8 +27,8 @@ wait_for_port() {  # PORT: until something answers there
     return 1
 }
 
-start_lookout() {  # PORT WORKERS: a fresh server on its own database; log in $SCRATCH
-    "$LOOKOUT" serve --port "$1" --workers "$2" --db "$SCRATCH/lookout-$1.db" > "$SCRATCH/lookout-$1.log" 2>&1 &
+start_lookout() {  # PORT WORKERS [DATABASE]: a server on DATABASE (default: a fresh SQLite file); log in $SCRATCH
+    "$LOOKOUT" serve --port "$1" --workers "$2" --db "${3:-$SCRATCH/lookout-$1.db}" > "$SCRATCH/lookout-$1.log" 2>&1 &
     SERVER_PIDS+=($!)
     wait_for_port "$1"
 }
@@ -44,4 +47,12 @@ submit_plan() {  # PORT FOREST_PATH REQUEST_JSON: prints /v1/plans/{id}
 
 wait_plan() {  # PORT PLAN_PATH: until the plan has finished
     until curl -s "http://127.0.0.1:$1$2" | grep -qE '"status":"(succeeded|failed|cancelled)"'; do sleep 0.05; done
+}
+
+start_postgres() {  # sets POSTGRES_URL: a fresh database on a throw-away cluster, stopped on exit
+    POSTGRES_DIR=$SCRATCH/postgres
+    local admin
+    admin=$("$ROOT/tests/support/postgres.sh" start "$POSTGRES_DIR" | tail -n 1)
+    psql -X -q "$admin" -c 'CREATE DATABASE lookout_bench' >/dev/null
+    POSTGRES_URL="${admin%/*}/lookout_bench"
 }
