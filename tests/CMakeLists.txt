@@ -102,3 +102,11 @@ if(TARGET server_tests)
         "endforeach()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/server_tests_postgresql.cmake)
 endif()
+
+# Replicas on one PostgreSQL: each test starts and stops its own cluster
+# (tests/support/postgres.sh), kills replicas mid-job or stops the server under load.
+foreach(check replicas_crash postgres_restart)
+    add_test(NAME reliability_${check}
+        COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reliability/${check}_test.py $<TARGET_FILE:lookout>)
+    set_tests_properties(reliability_${check} PROPERTIES LABELS "reliability;postgres" TIMEOUT 300)
+endforeach()

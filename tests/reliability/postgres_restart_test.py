@@ -22,7 +22,9 @@ from service import Service, load_forest, wait_plans
 CLIENTS = 4
 # Short deterministic plans: the queue keeps moving before and after the outage.
 REQUEST = {"algorithm": "msga", "population": 20, "generations": 1500}
-REPLICA_FLAGS = ["--workers", "1", "--lease-seconds", "3", "--progress-interval-ms", "200"]
+# Retention above the plans made, so that the database must hold exactly the accepted ones.
+REPLICA_FLAGS = ["--workers", "1", "--lease-seconds", "3", "--progress-interval-ms", "200",
+                 "--plan-retention", "10000"]
 DOWN_SECONDS = 3
 # An answer slower than this is a hang (statement and connect timeouts are shorter).
 HANG_SECONDS = 12
@@ -118,11 +120,25 @@ def summary(answers, phase):
     return f"{phase}: {dict(sorted(by_status.items()))}, slowest {slowest:.2f} s"
 
 
+def by_request(answers, phase):
+    counts = {}
+    for p, method, path, status, _, _ in answers:
+        if p == phase:
+            kind = f"{method} {path.split('/')[2] if path.count('/') > 2 else path}"
+            counts.setdefault(kind, {}).setdefault(status, 0)
+            counts[kind][status] += 1
+    return counts
+
+
 def main(binary):
     started = time.time()
     scratch = tempfile.mkdtemp(prefix="lookout-pg-restart-")
     with Cluster() as pg:
         url = pg.create_database("lookout_restart")
+        # The test cluster acknowledges commits before their WAL is written (fast, and
+        # right while the server never crashes); this test crashes it on purpose, so its
+        # database commits as a production server does.
+        pg.psql("ALTER DATABASE lookout_restart SET synchronous_commit = on")
         replicas = [Service(binary, url, *REPLICA_FLAGS, log_path=os.path.join(scratch, f"replica{i}.log"))
                     for i in range(2)]
         try:
@@ -132,6 +148,7 @@ def main(binary):
             forest_id = replicas[0].json("POST", "/v1/forests", load_forest("case2-s01"), expect=201)["id"]
             with Load(replicas, forest_id) as load:
                 time.sleep(3)
+                running = [int(r[0]) for r in pg.psql("SELECT id FROM plans WHERE status = 'running'", url)]
                 load.phase = "down"
                 halted = time.time()
                 pg.halt()
@@ -159,6 +176,7 @@ def main(binary):
     answers, errors = load.answers, load.errors
     for phase in ("before", "down", "after"):
         print(summary(answers, phase))
+    print("while down, by request:", by_request(answers, "down"))
     unexpected = [a for a in answers if a[3] not in ALLOWED]
     bad_503 = [a for a in answers if a[3] == 503 and not a[5]]
     hangs = [a for a in answers if a[4] > HANG_SECONDS]
@@ -167,15 +185,17 @@ def main(binary):
     print(f"answers outside {sorted(ALLOWED)}: {unexpected[:5]} ({len(unexpected)}); "
           f"503 without problem+json/Retry-After: {len(bad_503)}; slower than {HANG_SECONDS} s: {len(hangs)}; "
           f"connection errors: {errors[:5]} ({len(errors)})")
-    print(f"{len(load.accepted)} plans accepted (202), they ended {statuses}; "
-          f"plans in the database by status: {stored}")
+    print(f"{len(load.accepted)} plans accepted (202) under load, they ended {statuses}; "
+          f"plans in the database by status: {stored} (with the {len(fresh)} after recovery)")
+    print(f"plans running when PostgreSQL went down: {running}, they ended "
+          f"{sorted({plans[i]['status'] for i in running if i in plans})}")
     print(f"new plans after recovery: {sorted(p['status'] for p in fresh_plans.values())}; "
           f"replicas alive as the same processes: {alive}")
     ok = (not unexpected and not bad_503 and not hangs and not errors and outage_503 > 0 and
-          statuses == ["succeeded"] and len(set(load.accepted)) == len(load.accepted) and
+          statuses == ["succeeded"] and running and all(i in plans for i in running) and len(set(load.accepted)) == len(load.accepted) and
           all(h is not None for h in healthy) and all(alive) and
           all(p["status"] == "succeeded" for p in fresh_plans.values()) and
-          set(stored) == {"succeeded"})
+          set(stored) == {"succeeded"} and int(stored["succeeded"]) == len(load.accepted) + len(fresh))
     print(f"postgres restart test ({time.time() - started:.1f} s):", "1 passed, 0 failed" if ok else "0 passed, 1 failed")
     return 0 if ok else 1
 

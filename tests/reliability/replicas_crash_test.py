@@ -115,9 +115,10 @@ def start_together(replicas):
 
 
 def running_on(pg, url, service):
-    """Ids of the plans the replica runs now (its lease owner names its process id)."""
+    """Ids of the plans the replica runs now (its lease owner, host:pid:start, names its
+    process id)."""
     rows = pg.psql("SELECT id, lease_owner FROM plans WHERE status = 'running' AND generation > 0", url)
-    return [int(pid) for pid, owner in rows if f"pid{service.proc.pid}-" in (owner or "")]
+    return [int(pid) for pid, owner in rows if f":{service.proc.pid}:" in (owner or "")]
 
 
 def succeeded(pg, url):
