@@ -71,6 +71,7 @@ services:
       LOOKOUT_REPLICA_2: lookout-2:8080
     volumes:
       - ./haproxy/lookout.cfg:/usr/local/etc/haproxy/haproxy.cfg:ro
+      - ./haproxy/503.http:/usr/local/etc/haproxy/503.http:ro
     ports:
       - "127.0.0.1:8080:8080"
 
