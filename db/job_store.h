@@ -172,6 +172,8 @@ class JobStore {
 
   private:
     RequeueCounts requeue(int max_attempts, bool only_expired);
+    // The convergence rows of a finishing job, in a few multi-row statements.
+    void insert_convergence(JobId id, const std::vector<double>& best_km);
 
     Connection& connection_;
 };

@@ -174,6 +174,18 @@ TEST_P(JobStoreTest, FinishStoresResultAndConvergenceTogether) {
     EXPECT_FALSE(jobs_.record_progress(id, "me", {}, kLease));
 }
 
+TEST_P(JobStoreTest, LongConvergenceKeepsEveryGenerationInOrder) {
+    // 559 = 2 x 256 + 32 + 3 x 4 + 3 x 1: every batch size of the insert, and a remainder.
+    const auto id = jobs_.create(new_job()).id;
+    ASSERT_TRUE(jobs_.claim_next("me", kLease));
+    JobOutcome outcome;
+    outcome.result_json = "{}";
+    for (int g = 0; g < 559; ++g) outcome.best_km_per_generation.push_back(1000.0 - 0.25 * g);
+    ASSERT_TRUE(jobs_.finish(id, "me", outcome));
+    EXPECT_EQ(jobs_.convergence(id), outcome.best_km_per_generation);
+    EXPECT_EQ(count_rows("convergence"), 559);
+}
+
 TEST_P(JobStoreTest, FailedFinishLeavesNoRows) {
     const auto id = jobs_.create(new_job()).id;
     ASSERT_TRUE(jobs_.claim_next("me", kLease));
