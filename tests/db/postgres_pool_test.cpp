@@ -216,14 +216,5 @@ TEST(Notifications, ReceivedDuringOtherStatementsAreKept) {
     EXPECT_EQ(notification->payload, "");
 }
 
-TEST(Notifications, SqliteWaitsTheTimeoutAndReturnsNothing) {
-    testing::TempDir dir;
-    Connection connection(dir.file("x.db"));
-    connection.listen("lookout_jobs");
-    const auto start = std::chrono::steady_clock::now();
-    EXPECT_EQ(connection.wait_for_notification(50ms), std::nullopt);
-    EXPECT_GE(std::chrono::steady_clock::now() - start, 50ms);
-}
-
 }  // namespace
 }  // namespace lookout::db

@@ -1,6 +1,8 @@
-#include "db/sqlite.h"
+#include "db/connection.h"
 
 #include <gtest/gtest.h>
+
+#include <chrono>
 
 #include "db/migrations.h"
 #include "tests/support/temp_dir.h"
@@ -130,6 +132,54 @@ TEST(Statement, OptionalAndTextRoundTrip) {
     EXPECT_FALSE(query.column_optional_double(1));
     EXPECT_EQ(query.column_int64(2), std::int64_t{1} << 40);
     EXPECT_FALSE(query.step());
+}
+
+TEST(Connection, APathIsSqliteWithItsPathAsLocation) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    EXPECT_EQ(connection.dialect(), Dialect::sqlite);
+    EXPECT_EQ(connection.location(), dir.file("x.db"));
+    EXPECT_FALSE(is_postgres_location(connection.location()));
+}
+
+TEST(Statement, InsertReturningGivesTheIdAsLastInsertRowidDoes) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.exec("CREATE TABLE t (id INTEGER PRIMARY KEY AUTOINCREMENT, v TEXT)");
+    Statement(connection, "INSERT INTO t (v) VALUES (?)").bind(1, "a").run();
+    EXPECT_EQ(connection.last_insert_rowid(), 1);
+    Statement insert(connection, "INSERT INTO t (v) VALUES (?) RETURNING id");
+    insert.bind(1, "b");
+    ASSERT_TRUE(insert.step());
+    EXPECT_EQ(insert.column_int64(0), 2);
+    EXPECT_FALSE(insert.step());
+    EXPECT_EQ(connection.changes(), 1);
+}
+
+TEST(Statement, SqliteStatementsAreReusedFromTheCache) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    // Two alive at once with the same SQL each work; after them, the text is cached once.
+    Statement first(connection, "SELECT ?1 + 1");
+    Statement second(connection, "SELECT ?1 + 1");
+    first.bind(1, 1);
+    second.bind(1, 10);
+    ASSERT_TRUE(first.step());
+    ASSERT_TRUE(second.step());
+    EXPECT_EQ(first.column_int(0), 2);
+    EXPECT_EQ(second.column_int(0), 11);
+    EXPECT_FALSE(connection.idle());
+}
+
+// One process owns a SQLite file: its job queue wakes its own workers.
+TEST(Notifications, SqliteListensToNothingAndWaitsTheTimeout) {
+    testing::TempDir dir;
+    Connection connection(dir.file("x.db"));
+    connection.listen("lookout_jobs");
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(connection.wait_for_notification(std::chrono::milliseconds(50)), std::nullopt);
+    EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(50));
+    EXPECT_TRUE(connection.idle());
 }
 
 TEST(Migrations, BringTheFileToTheLatestVersion) {
