@@ -4,6 +4,7 @@
 
 #include <libpq-fe.h>
 #include <poll.h>
+#include <strings.h>
 
 #include <cerrno>
 #include <charconv>
@@ -137,7 +138,9 @@ class PostgresConnection final : public ConnectionBackend {
         const char* state = result ? PQresultErrorField(result, PG_DIAG_SQLSTATE) : nullptr;
         std::string sqlstate = state ? state : "";
         const bool lost = PQstatus(conn_) != CONNECTION_OK;
-        if (sqlstate.empty()) sqlstate = lost ? kConnectionLost : "XX000";
+        // A connection that broke is unavailable, whatever the last message said.
+        if (lost && !Error::with_sqlstate("", sqlstate).is_storage_unavailable()) sqlstate = kConnectionLost;
+        if (sqlstate.empty()) sqlstate = "XX000";
         const char* primary = result ? PQresultErrorField(result, PG_DIAG_MESSAGE_PRIMARY) : nullptr;
         // A conflict's message may reach a client: the server's sentence, no location.
         if (sqlstate == "23505") throw Conflict(std::string(what) + ": " + one_line(primary));
@@ -170,7 +173,7 @@ class PostgresConnection final : public ConnectionBackend {
         const Result result = check(PQexec(conn_, sql), "exec");
         // COMMIT of a transaction in which a statement failed rolls back and says so in
         // its command tag only: the caller must not believe its writes were kept.
-        if (std::strcmp(PQcmdStatus(result.get()), "ROLLBACK") == 0 && std::strcmp(sql, "ROLLBACK") != 0)
+        if (strncasecmp(sql, "COMMIT", 6) == 0 && std::strcmp(PQcmdStatus(result.get()), "ROLLBACK") == 0)
             throw Error::with_sqlstate("commit on " + shown_ +
                                            ": the transaction was rolled back, a statement in it had failed",
                                        "25P02");
@@ -191,8 +194,8 @@ class PostgresConnection final : public ConnectionBackend {
         if (broken_ || PQstatus(conn_) != CONNECTION_OK) return true;
         if (PQtransactionStatus(conn_) != PQTRANS_IDLE) return false;
         // An idle connection whose server went away has a readable socket (the server's
-        // farewell, then end of file): reading it tells.
-        // libpq sees the end of file on the read after the one that got the farewell.
+        // farewell, then end of file): reading it tells. libpq sees the end of file on
+        // the read after the one that got the farewell.
         for (int reads = 0; reads < 4 && !broken_; ++reads) {
             pollfd socket{PQsocket(conn_), POLLIN, 0};
             if (::poll(&socket, 1, 0) <= 0) break;

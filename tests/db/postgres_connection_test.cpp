@@ -229,6 +229,9 @@ TEST_F(PostgresConnectionTest, NestedSavepointsRollBackOnlyTheirPart) {
             // A failed statement aborts up to the savepoint, which the rollback undoes.
             EXPECT_THROW(Statement(connection_, "SELECT 1 / 0").run(), Error);
         }
+        connection_.exec("SAVEPOINT by_hand");
+        Statement(connection_, "INSERT INTO t VALUES (5)").run();
+        connection_.exec("ROLLBACK TO by_hand");  // its command tag is ROLLBACK: no error
         outer.commit();
     }
     Statement values(connection_, "SELECT string_agg(v::text, ',' ORDER BY v) FROM t");
