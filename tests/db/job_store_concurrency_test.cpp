@@ -283,7 +283,7 @@ TEST_P(JobStorePostgresTest, ReleaseAndRequeueWakeWorkersAndACancelNamesItsJob) 
     EXPECT_FALSE(listener->wait_for_notification(milliseconds(100)));  // nothing else was sent
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, JobStorePostgresTest, ::testing::Values(Backend::postgresql), backend_name);
+INSTANTIATE_TEST_SUITE_P(Backends, JobStorePostgresTest, ::testing::Values(Backend::postgresql), backend_test_name);
 
 }  // namespace
 }  // namespace lookout::db

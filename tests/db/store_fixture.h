@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <ostream>
 #include <string>
 
 #include "db/migrations.h"
@@ -17,9 +18,12 @@ namespace lookout::db {
 
 enum class Backend { sqlite, postgresql };
 
-inline std::string backend_name(const ::testing::TestParamInfo<Backend>& info) {
-    return info.param == Backend::sqlite ? "sqlite" : "postgresql";
-}
+inline const char* backend_name(Backend backend) { return backend == Backend::sqlite ? "sqlite" : "postgresql"; }
+
+inline std::string backend_test_name(const ::testing::TestParamInfo<Backend>& info) { return backend_name(info.param); }
+
+// gtest (and ctest's test list) print the parameter by its name, not its bytes.
+inline void PrintTo(Backend backend, std::ostream* out) { *out << backend_name(backend); }
 
 class StoreTest : public ::testing::TestWithParam<Backend> {
   protected:
@@ -57,4 +61,4 @@ class StoreTest : public ::testing::TestWithParam<Backend> {
 
 // Runs the TEST_Ps of suite on every backend; the test names end in /sqlite or /postgresql.
 #define LOOKOUT_STORE_TEST_ON_EVERY_BACKEND(suite) \
-    INSTANTIATE_TEST_SUITE_P(Backends, suite, ::testing::Values(::lookout::db::Backend::sqlite, ::lookout::db::Backend::postgresql), ::lookout::db::backend_name)
+    INSTANTIATE_TEST_SUITE_P(Backends, suite, ::testing::Values(::lookout::db::Backend::sqlite, ::lookout::db::Backend::postgresql), ::lookout::db::backend_test_name)
