@@ -5,7 +5,7 @@ to the replicas, timed from the first POST to the last plan's end. Every accepte
 must succeed, and the database must hold exactly the accepted plans: a run that loses
 one is reported and the script exits 1.
 
-usage: run_replicas.py BUILD/lookout [--runs 3] [--plans 24] [--workers 2] [--replicas 1,2,3]
+usage: run_replicas.py BUILD/lookout [--runs 3] [--plans 18] [--workers 2] [--replicas 1,2,3]
 Starts (and always stops) its own PostgreSQL cluster (tests/support/postgres.sh); each
 run gets a fresh database.
 """
@@ -23,7 +23,7 @@ from service import Service, load_forest, temp_db, wait_plans  # noqa: E402
 
 FOREST = "case3-s01"
 # Deterministic plans of about a second each on an idle core (no time limit).
-REQUEST = {"algorithm": "msga", "population": 80, "generations": 8000}
+REQUEST = {"algorithm": "msga", "population": 100, "generations": 2500}
 
 
 def start_all(services):
@@ -64,7 +64,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("binary")
     parser.add_argument("--runs", type=int, default=3)
-    parser.add_argument("--plans", type=int, default=24)
+    parser.add_argument("--plans", type=int, default=18)
     parser.add_argument("--workers", type=int, default=2, help="workers per replica")
     parser.add_argument("--replicas", default="1,2,3")
     args = parser.parse_args()

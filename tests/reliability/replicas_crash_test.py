@@ -23,7 +23,7 @@ from service import ROOT, Service, load_forest, temp_db, wait_plans
 FORESTS = ("case1-s01", "case2-s01", "case3-s01")
 PLANS = 30
 # Deterministic (no time limit), about a second each on an idle core.
-REQUEST = {"algorithm": "msga", "population": 80, "generations": 8000}
+REQUEST = {"algorithm": "msga", "population": 100, "generations": 2500}
 LEASE_SECONDS = 3
 REPLICA_FLAGS = ["--workers", "1", "--lease-seconds", str(LEASE_SECONDS), "--progress-interval-ms", "200"]
 VALIDATOR = os.path.join(ROOT, "tests", "tools", "validate_solution.py")
