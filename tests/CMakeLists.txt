@@ -104,8 +104,9 @@ if(TARGET server_tests)
 endif()
 
 # Replicas on one PostgreSQL: each test starts and stops its own cluster
-# (tests/support/postgres.sh), kills replicas mid-job or stops the server under load.
-foreach(check replicas_crash postgres_restart)
+# (tests/support/postgres.sh), kills replicas mid-job, stops the server under load, and
+# runs docker/haproxy/lookout.cfg in front of them.
+foreach(check replicas_crash postgres_restart haproxy_replicas)
     add_test(NAME reliability_${check}
         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reliability/${check}_test.py $<TARGET_FILE:lookout>)
     set_tests_properties(reliability_${check} PROPERTIES LABELS "reliability;postgres" TIMEOUT 300)
