@@ -9,7 +9,7 @@
 # never been started. What was checked there instead: the same three parts without
 # Docker (README.md, "More than one machine": PostgreSQL from Debian's package, replicas
 # with --db postgresql://..., HAProxy with this very haproxy/lookout.cfg), and the
-# replica crash and PostgreSQL restart tests (tests/reliability/).
+# replica crash, PostgreSQL restart and HAProxy tests (tests/reliability/).
 #
 # Change the password (here and in LOOKOUT_DB) before this leaves a laptop, and set
 # LOOKOUT_API_KEYS: without keys the API is open.
