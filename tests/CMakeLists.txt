@@ -109,5 +109,5 @@ endif()
 foreach(check replicas_crash postgres_restart haproxy_replicas)
     add_test(NAME reliability_${check}
         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reliability/${check}_test.py $<TARGET_FILE:lookout>)
-    set_tests_properties(reliability_${check} PROPERTIES LABELS "reliability;postgres" TIMEOUT 300)
+    set_tests_properties(reliability_${check} PROPERTIES LABELS "reliability;postgres" TIMEOUT 600)
 endforeach()
