@@ -35,7 +35,6 @@ TEST(PostgresOutage, AnswersAre503MeanwhileAndNothingAcceptedIsLost) {
     LOOKOUT_POSTGRES_ONLY("it stops a PostgreSQL server of its own");
     OwnPostgresServer postgres;
     server::Config config = test_config(postgres.url());
-    config.database = postgres.url();
     config.workers = 1;
     TestServer server(config);
     auto client = server.client();

@@ -58,14 +58,15 @@ class Replicas : public ::testing::Test {
         client_b_ = b_->client();
     }
     server::Config replica_config(int workers) {
-        server::Config config = test_config(database_);
+        server::Config config = test_config(db_path_);
         config.workers = workers;
         config.db_pool = 2;  // small: a request holds one connection, never two
         return config;
     }
 
     TempDir dir_;
-    std::string database_ = test_database(dir_.file("lookout.db"));
+    std::string db_path_ = dir_.file("lookout.db");  // names the one database both share
+    std::string database_ = test_database(db_path_);
     std::unique_ptr<TestServer> a_, b_;
     std::unique_ptr<httplib::Client> client_a_, client_b_;
 };

@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "db/connection.h"
 #include "server/app.h"
 #include "server/config.h"
 #include "tests/support/postgres.h"
@@ -49,7 +50,7 @@ inline bool testing_postgres() {
 // fresh database, the same one for the same path until the test process ends (a test
 // that restarts its server finds its data again; each test runs in a process of its own).
 inline std::string test_database(const std::string& sqlite_path) {
-    if (!testing_postgres()) return sqlite_path;
+    if (!testing_postgres() || db::is_postgres_location(sqlite_path)) return sqlite_path;
     static std::mutex mutex;
     static std::map<std::string, std::unique_ptr<PostgresDatabase>> databases;
     std::lock_guard lock(mutex);
