@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "db/sqlite.h"
+#include "db/connection.h"
 
 namespace lookout::db {
 
