@@ -33,10 +33,14 @@ endif()
 if(LOOKOUT_SANITIZE)
     target_compile_options(lookout_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(lookout_options INTERFACE -fsanitize=address,undefined)
-endif()
-if(LOOKOUT_FUZZ)
-    # Coverage instrumentation for the libraries the fuzz target links.
-    target_compile_options(lookout_options INTERFACE -fsanitize=fuzzer-no-link)
+    # A sanitizer report needs function, file and line of every frame (inlined ones
+    # too), not types and variables: line tables only (after the build type's -g, so
+    # they win) compile and link much faster.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        target_compile_options(lookout_options INTERFACE -gline-tables-only)
+    elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        target_compile_options(lookout_options INTERFACE -g1)
+    endif()
 endif()
 target_include_directories(lookout_options INTERFACE ${PROJECT_SOURCE_DIR})
 
@@ -58,6 +62,14 @@ add_subdirectory(db)
 add_subdirectory(api)
 add_subdirectory(server)
 add_subdirectory(cli)
+
+# Coverage instrumentation for the fuzz target's guidance, only in the libraries it links
+# (tests/fuzz): the rest of the sanitizer build runs no fuzzer.
+if(LOOKOUT_FUZZ)
+    foreach(fuzzed lookout_solver lookout_geo lookout_api)
+        target_compile_options(${fuzzed} PRIVATE -fsanitize=fuzzer-no-link)
+    endforeach()
+endif()
 
 if(LOOKOUT_BUILD_TESTS)
     enable_testing()

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test files batched into one compiler run each (a cold build's time; ccache keeps one
+# file per run faster between commits): names in a file's anonymous namespace must then
+# differ from those of the other test files of its layer.
+option(LOOKOUT_UNITY_TESTS "Compile the test executables as unity builds" OFF)
+set(LOOKOUT_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
+
 # One executable per layer (solver_tests, api_tests, db_tests, server_tests): a failure
 # names its layer. Sources are every .cpp in tests/<layer>/; helpers live in tests/support/.
 function(lookout_test_suite layer)
@@ -14,6 +20,10 @@ function(lookout_test_suite layer)
         LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         LOOKOUT_BINARY="$<TARGET_FILE:lookout>")
     gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+    # Each test file parses GoogleTest, nlohmann/json and often httplib for a few lines
+    # of its own: a unity build (scripts/test) parses them once per batch of files.
+    set_target_properties(${layer}_tests PROPERTIES UNITY_BUILD ${LOOKOUT_UNITY_TESTS}
+                          UNITY_BUILD_BATCH_SIZE ${LOOKOUT_UNITY_TESTS_BATCH})
 endfunction()
 
 lookout_test_suite(solver lookout::solver)
@@ -23,7 +33,17 @@ if(TARGET solver_tests)
 endif()
 lookout_test_suite(api lookout::api)
 lookout_test_suite(db lookout::db)
+# One file per compiler run: the store tests of each backend keep their own helpers of
+# the same names (count_rows, scalar), and seven files have little to share.
+if(TARGET db_tests)
+    set_target_properties(db_tests PROPERTIES UNITY_BUILD OFF)
+endif()
 lookout_test_suite(server lookout::server)
+# The view tests set spdlog's level: with the library's definitions its headers are
+# declarations only, not the whole logger compiled into each file (~12 s each).
+if(TARGET server_tests)
+    target_link_libraries(server_tests PRIVATE spdlog::spdlog)
+endif()
 lookout_test_suite(cli lookout::cli)
 if(LOOKOUT_PCH)
     target_precompile_headers(solver_tests PRIVATE <gtest/gtest.h>)

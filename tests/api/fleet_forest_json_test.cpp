@@ -13,9 +13,9 @@ namespace {
 
 using solver::Level;
 
-using Result = std::pair<int, std::vector<std::string>>;
+using FleetResult = std::pair<int, std::vector<std::string>>;
 
-Result errors_of(const std::string& body) {
+FleetResult fleet_errors_of(const std::string& body) {
     try {
         parse_forest(body);
     } catch (const ValidationError& e) {
@@ -132,38 +132,38 @@ TEST(FleetForestJson, CoordinatesInTheForestsUnits) {
 }
 
 TEST(FleetForestJson, MalformedFleetFieldsAre400) {
-    EXPECT_EQ(errors_of(district_with(R"({"base": {"x": 0, "y": 0}})")), (Result{400, {"/bases"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"bases": null})")), (Result{400, {"/base"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"bases": {"name": "a"}})")), (Result{400, {"/bases"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0, "dock": 1}]})")),
-              (Result{400, {"/bases/0/dock"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"bases": [{"x": 0, "y": 0}]})")), (Result{400, {"/bases/0/name"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0, "uavs": 1.5}]})")),
-              (Result{400, {"/bases/0/uavs"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"uav": {"turnaround_min": "ten"}})")), (Result{400, {"/uav/turnaround_min"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"round_minutes": "2h"})")), (Result{400, {"/round_minutes"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"no_fly": {}})")), (Result{400, {"/no_fly"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"no_fly": [{"name": "z"}]})")), (Result{400, {"/no_fly/0/polygon"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"no_fly": [{"polygon": [[0, 0], [1, "x"], [1, 1]]}]})")),
-              (Result{400, {"/no_fly/0/polygon/1"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"no_fly": [{"polygon": [[0, 0], [1, 0], [1, 1]], "height": 3}]})")),
-              (Result{400, {"/no_fly/0/height"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"base": {"x": 0, "y": 0}})")), (FleetResult{400, {"/bases"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": null})")), (FleetResult{400, {"/base"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": {"name": "a"}})")), (FleetResult{400, {"/bases"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0, "dock": 1}]})")),
+              (FleetResult{400, {"/bases/0/dock"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": [{"x": 0, "y": 0}]})")), (FleetResult{400, {"/bases/0/name"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0, "uavs": 1.5}]})")),
+              (FleetResult{400, {"/bases/0/uavs"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"uav": {"turnaround_min": "ten"}})")), (FleetResult{400, {"/uav/turnaround_min"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"round_minutes": "2h"})")), (FleetResult{400, {"/round_minutes"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"no_fly": {}})")), (FleetResult{400, {"/no_fly"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"no_fly": [{"name": "z"}]})")), (FleetResult{400, {"/no_fly/0/polygon"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"no_fly": [{"polygon": [[0, 0], [1, "x"], [1, 1]]}]})")),
+              (FleetResult{400, {"/no_fly/0/polygon/1"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"no_fly": [{"polygon": [[0, 0], [1, 0], [1, 1]], "height": 3}]})")),
+              (FleetResult{400, {"/no_fly/0/height"}}));
 }
 
 TEST(FleetForestJson, UnplannableFleetsAre422NamingTheField) {
-    EXPECT_EQ(errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0}, {"name": "b", "x": 1, "y": 1, "uavs": 0}]})")),
-              (Result{422, {"/bases/1/uavs"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0}, {"name": "a", "x": 1, "y": 1}]})")),
-              (Result{422, {"/bases/1/name"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"bases": []})")), (Result{422, {"/bases"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0, "uavs": 0}, "points": []})"),
-              (Result{422, {"/base/uavs"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"uav": {"speed_kmh": null}})")), (Result{422, {"/round_minutes"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"round_minutes": -5})")), (Result{422, {"/round_minutes"}}));
-    EXPECT_EQ(errors_of(district_with(R"({"uav": {"turnaround_min": -1}})")), (Result{422, {"/uav/turnaround_min"}}));
-    EXPECT_EQ(errors_of(R"({"name": "w", "crs": "wgs84", "bases": [{"name": "a", "lon": 8, "lat": 48},
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0}, {"name": "b", "x": 1, "y": 1, "uavs": 0}]})")),
+              (FleetResult{422, {"/bases/1/uavs"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": [{"name": "a", "x": 0, "y": 0}, {"name": "a", "x": 1, "y": 1}]})")),
+              (FleetResult{422, {"/bases/1/name"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"bases": []})")), (FleetResult{422, {"/bases"}}));
+    EXPECT_EQ(fleet_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0, "uavs": 0}, "points": []})"),
+              (FleetResult{422, {"/base/uavs"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"uav": {"speed_kmh": null}})")), (FleetResult{422, {"/round_minutes"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"round_minutes": -5})")), (FleetResult{422, {"/round_minutes"}}));
+    EXPECT_EQ(fleet_errors_of(district_with(R"({"uav": {"turnaround_min": -1}})")), (FleetResult{422, {"/uav/turnaround_min"}}));
+    EXPECT_EQ(fleet_errors_of(R"({"name": "w", "crs": "wgs84", "bases": [{"name": "a", "lon": 8, "lat": 48},
       {"name": "b", "lon": 200, "lat": 48}], "points": []})"),
-              (Result{422, {"/bases/1/lon"}}));
+              (FleetResult{422, {"/bases/1/lon"}}));
 }
 
 TEST(FleetForestJson, TooManyBasesOrCornersAre422) {

@@ -16,7 +16,7 @@ std::string read(const std::string& relative) {
 }
 
 // The pointers of the errors a body gets, and the status.
-std::pair<int, std::vector<std::string>> errors_of(const std::string& body) {
+std::pair<int, std::vector<std::string>> forest_errors_of(const std::string& body) {
     try {
         parse_forest(body);
     } catch (const ValidationError& e) {
@@ -59,31 +59,31 @@ TEST(ForestJson, DefaultsAndRoundTrip) {
 }
 
 TEST(ForestJson, NamesEachBadField) {
-    using Result = std::pair<int, std::vector<std::string>>;
-    EXPECT_EQ(errors_of("{"), (Result{400, {""}}));
-    EXPECT_EQ(errors_of("[]"), (Result{400, {""}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}})"), (Result{400, {"/points"}}));
-    EXPECT_EQ(errors_of(R"({"name": 3, "base": {"x": 0, "y": 0}, "points": []})"), (Result{400, {"/name"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "crs": "utm", "base": {"x": 0, "y": 0}, "points": []})"),
-              (Result{400, {"/crs"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0}, "points": []})"), (Result{400, {"/base/y"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "points": [{"name": "A", "level": "mid", "x": 1, "y": 1}]})"),
-              (Result{400, {"/points/0/level"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "colour": "red", "points": []})"),
-              (Result{400, {"/colour"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "rounds": 1.5, "points": []})"),
-              (Result{400, {"/rounds"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "uav": {"max_leg_km": -1}, "points": []})"),
-              (Result{400, {"/uav/max_leg_km"}}));
+    using ForestResult = std::pair<int, std::vector<std::string>>;
+    EXPECT_EQ(forest_errors_of("{"), (ForestResult{400, {""}}));
+    EXPECT_EQ(forest_errors_of("[]"), (ForestResult{400, {""}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}})"), (ForestResult{400, {"/points"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": 3, "base": {"x": 0, "y": 0}, "points": []})"), (ForestResult{400, {"/name"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "crs": "utm", "base": {"x": 0, "y": 0}, "points": []})"),
+              (ForestResult{400, {"/crs"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0}, "points": []})"), (ForestResult{400, {"/base/y"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "points": [{"name": "A", "level": "mid", "x": 1, "y": 1}]})"),
+              (ForestResult{400, {"/points/0/level"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "colour": "red", "points": []})"),
+              (ForestResult{400, {"/colour"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "rounds": 1.5, "points": []})"),
+              (ForestResult{400, {"/rounds"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "uav": {"max_leg_km": -1}, "points": []})"),
+              (ForestResult{400, {"/uav/max_leg_km"}}));
     // Semantic problems: 422.
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "rounds": 0, "points": []})"),
-              (Result{422, {"/rounds"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "points": [{"name": "A", "level": "low", "x": 1, "y": 1}, {"name": "A", "level": "low", "x": 2, "y": 1}]})"),
-              (Result{422, {"/points/1/name"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "uav": {"max_leg_km": 5}, "points": [{"name": "A", "level": "low", "x": 1, "y": 1}, {"name": "Far", "level": "high", "x": 30, "y": 1}]})"),
-              (Result{422, {"/points/1"}}));
-    EXPECT_EQ(errors_of(R"({"name": "f", "crs": "wgs84", "base": {"lon": 200, "lat": 0}, "points": []})"),
-              (Result{422, {"/base/lon"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "rounds": 0, "points": []})"),
+              (ForestResult{422, {"/rounds"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "points": [{"name": "A", "level": "low", "x": 1, "y": 1}, {"name": "A", "level": "low", "x": 2, "y": 1}]})"),
+              (ForestResult{422, {"/points/1/name"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "base": {"x": 0, "y": 0}, "uav": {"max_leg_km": 5}, "points": [{"name": "A", "level": "low", "x": 1, "y": 1}, {"name": "Far", "level": "high", "x": 30, "y": 1}]})"),
+              (ForestResult{422, {"/points/1"}}));
+    EXPECT_EQ(forest_errors_of(R"({"name": "f", "crs": "wgs84", "base": {"lon": 200, "lat": 0}, "points": []})"),
+              (ForestResult{422, {"/base/lon"}}));
 }
 
 TEST(ForestJson, UnreachablePointMessageNamesPointAndLimit) {

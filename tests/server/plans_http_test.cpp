@@ -11,7 +11,7 @@
 namespace lookout::testing {
 namespace {
 
-std::string instance(const std::string& name) { return read_text(source_dir() / "bench" / "instances" / (name + ".json")); }
+std::string plans_instance(const std::string& name) { return read_text(source_dir() / "bench" / "instances" / (name + ".json")); }
 
 std::string plan_url(std::int64_t id) { return "/v1/plans/" + std::to_string(id); }
 
@@ -53,7 +53,7 @@ class PlansHttp : public ::testing::Test {
 };
 
 TEST_F(PlansHttp, SubmitPollAndValidate) {
-    const auto forest_text = instance("case1-s01");
+    const auto forest_text = plans_instance("case1-s01");
     const auto forest = create_forest(*client_, forest_text);
     auto submitted = client_->Post("/v1/forests/" + std::to_string(forest) + "/plans",
                                    R"({"algorithm": "memetic", "seed": 3, "generations": 30})", "application/json");
@@ -81,8 +81,8 @@ TEST_F(PlansHttp, SubmitPollAndValidate) {
 }
 
 TEST_F(PlansHttp, ListsFilterByForestAndStatus) {
-    const auto a = create_forest(*client_, instance("case1-s01"));
-    const auto b = create_forest(*client_, instance("case1-s02"));
+    const auto a = create_forest(*client_, plans_instance("case1-s01"));
+    const auto b = create_forest(*client_, plans_instance("case1-s02"));
     std::vector<std::int64_t> plans;
     for (auto forest : {a, a, b}) plans.push_back(submit_plan(*client_, forest, {{"algorithm", "ga"}, {"generations", 5}}));
     for (auto id : plans) wait_for_plan(*client_, id);
@@ -96,7 +96,7 @@ TEST_F(PlansHttp, ListsFilterByForestAndStatus) {
 }
 
 TEST_F(PlansHttp, SameSeedGivesTheSameResultBytes) {
-    const auto forest = create_forest(*client_, instance("case2-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case2-s01"));
     const json request = {{"algorithm", "msga"}, {"seed", 11}, {"generations", 40}};
     const auto first = wait_for_plan(*client_, submit_plan(*client_, forest, request));
     const auto second = wait_for_plan(*client_, submit_plan(*client_, forest, request));
@@ -104,7 +104,7 @@ TEST_F(PlansHttp, SameSeedGivesTheSameResultBytes) {
 }
 
 TEST_F(PlansHttp, IdempotencyKeyReturnsTheSamePlan) {
-    const auto forest = create_forest(*client_, instance("case1-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case1-s01"));
     const std::string url = "/v1/forests/" + std::to_string(forest) + "/plans";
     const httplib::Headers key{{"Idempotency-Key", "morning-2024-06-01"}};
     const std::string body = R"({"algorithm": "ga", "generations": 5})";
@@ -124,7 +124,7 @@ TEST_F(PlansHttp, IdempotencyKeyReturnsTheSamePlan) {
 // The branch-and-cut's bound reaches the plan's progress while it still runs, beside the
 // incumbent's km.
 TEST_F(PlansHttp, ARunningExactPlanShowsItsBound) {
-    const auto forest = create_forest(*client_, instance("scale200-s01"));
+    const auto forest = create_forest(*client_, plans_instance("scale200-s01"));
     const auto id = submit_plan(*client_, forest, {{"algorithm", "exact"}, {"time_limit_s", 8}});
     bool seen_running = false;
     json plan;
@@ -145,7 +145,7 @@ TEST_F(PlansHttp, ARunningExactPlanShowsItsBound) {
 }
 
 TEST_F(PlansHttp, CertifyAddsTheBoundToThePlan) {
-    const auto forest = create_forest(*client_, instance("case2-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case2-s01"));
     const auto plan = wait_for_plan(*client_, submit_plan(*client_, forest,
                                                           {{"algorithm", "memetic"}, {"generations", 30},
                                                            {"certify", true}, {"certify_time_limit_s", 30}}));
@@ -173,9 +173,9 @@ TEST_F(PlansHttp, CertifyAddsTheBoundToThePlan) {
 }
 
 TEST_F(PlansHttp, BadRequestsWriteNothing) {
-    const auto small = create_forest(*client_, instance("case1-s01"));
+    const auto small = create_forest(*client_, plans_instance("case1-s01"));
     // Above the branch-and-cut's size (300 points), exact is refused.
-    const auto large = create_forest(*client_, instance("scale1000-s01"));
+    const auto large = create_forest(*client_, plans_instance("scale1000-s01"));
     const auto post = [&](std::int64_t forest, const std::string& body, const char* type = "application/json") {
         return client_->Post("/v1/forests/" + std::to_string(forest) + "/plans", body, type);
     };
@@ -197,7 +197,7 @@ TEST_F(PlansHttp, BadRequestsWriteNothing) {
 TEST_F(PlansHttp, GeoJsonLayersAndPlanarCoordinates) {
     // A planar forest without an origin has no place on Earth: no GeoJSON a GIS tool
     // would misread (its km as degrees).
-    const auto unplaced = create_forest(*client_, instance("case1-s01"));
+    const auto unplaced = create_forest(*client_, plans_instance("case1-s01"));
     const auto unplaced_plan =
         wait_for_plan(*client_, submit_plan(*client_, unplaced, {{"algorithm", "ga"}, {"generations", 10}}));
     const auto refused = client_->Get(plan_url(unplaced_plan["id"].get<std::int64_t>()) + "/geojson");
@@ -206,7 +206,7 @@ TEST_F(PlansHttp, GeoJsonLayersAndPlanarCoordinates) {
     EXPECT_EQ(body_json(refused)["errors"][0]["pointer"], "/crs");
 
     // With an origin its km grid lies on the tangent plane there: the base is the origin.
-    json document = json::parse(instance("case1-s01"));
+    json document = json::parse(plans_instance("case1-s01"));
     document["origin"] = {{"lon", 8.0}, {"lat", 48.0}};
     const auto forest = create_forest(*client_, document.dump());
     const auto plan = wait_for_plan(*client_, submit_plan(*client_, forest, {{"algorithm", "ga"}, {"generations", 10}}));
@@ -245,7 +245,7 @@ TEST_F(PlansHttp, GeoJsonLayersAndPlanarCoordinates) {
 }
 
 TEST_F(PlansHttp, Wgs84GeoJsonIsLonLat) {
-    const auto text = instance("wgs84-blackforest-s01");
+    const auto text = plans_instance("wgs84-blackforest-s01");
     const auto document = json::parse(text);
     const auto forest = create_forest(*client_, text);
     const auto plan = wait_for_plan(*client_, submit_plan(*client_, forest, {{"algorithm", "ga"}, {"generations", 10}}));
@@ -272,7 +272,7 @@ TEST_F(PlansHttp, CancelAQueuedPlanItNeverRuns) {
     server::Config config = test_config(db_path_);
     config.workers = 1;
     restart(config);
-    const auto forest = create_forest(*client_, instance("case1-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case1-s01"));
     const auto busy = submit_plan(*client_, forest, kLongPlan);
     const auto queued = submit_plan(*client_, forest, {{"algorithm", "ga"}, {"generations", 5}});
     wait_until_running(busy);
@@ -292,7 +292,7 @@ TEST_F(PlansHttp, CancelAQueuedPlanItNeverRuns) {
 }
 
 TEST_F(PlansHttp, CancelARunningPlanKeepsItsBestSoFar) {
-    const auto forest_text = instance("case2-s01");
+    const auto forest_text = plans_instance("case2-s01");
     const auto forest = create_forest(*client_, forest_text);
     const auto id = submit_plan(*client_, forest, kLongPlan);
     wait_until_running(id);
@@ -315,7 +315,7 @@ TEST_F(PlansHttp, FullQueueIs503WithRetryAfter) {
     config.workers = 1;
     config.max_queue = 1;
     restart(config);
-    const auto forest = create_forest(*client_, instance("case1-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case1-s01"));
     const auto busy = submit_plan(*client_, forest, kLongPlan);
     wait_until_running(busy);
     const auto queued = submit_plan(*client_, forest, {{"algorithm", "ga"}, {"generations", 5}});
@@ -333,7 +333,7 @@ TEST_F(PlansHttp, RestartFindsEverythingAndFinishesWhatWasQueued) {
     server::Config config = test_config(db_path_);
     config.workers = 1;
     restart(config);
-    const auto forest = create_forest(*client_, instance("case1-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case1-s01"));
     const auto done = wait_for_plan(*client_, submit_plan(*client_, forest, {{"algorithm", "ga"}, {"generations", 5}}));
     const auto busy = submit_plan(*client_, forest, kLongPlan);
     wait_until_running(busy);
@@ -352,7 +352,7 @@ TEST_F(PlansHttp, RestartFindsEverythingAndFinishesWhatWasQueued) {
 }
 
 TEST_F(PlansHttp, PlansLeftRunningByADeadProcessRunAgain) {
-    const auto forest = create_forest(*client_, instance("case1-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case1-s01"));
     const auto reference =
         wait_for_plan(*client_, submit_plan(*client_, forest, {{"algorithm", "msga"}, {"generations", 20}, {"seed", 5}}));
     const auto victim = submit_plan(*client_, forest, {{"algorithm", "msga"}, {"generations", 20}, {"seed", 5}});
@@ -377,7 +377,7 @@ TEST_F(PlansHttp, PlansLeftRunningByADeadProcessRunAgain) {
 }
 
 TEST_F(PlansHttp, HundredPlansAtOnceAllFinishOnce) {
-    const auto forest = create_forest(*client_, instance("case1-s01"));
+    const auto forest = create_forest(*client_, plans_instance("case1-s01"));
     constexpr int kThreads = 4, kEach = 25;
     std::mutex mutex;
     std::vector<std::int64_t> ids;

@@ -12,14 +12,14 @@
 namespace lookout::testing {
 namespace {
 
-std::string instance(const std::string& name) {
+std::string view_instance(const std::string& name) {
     return read_text(source_dir() / "bench" / "instances" / (name + ".json"));
 }
 
 // Creates the forest, plans it with a quick memetic run and waits for success; returns
 // the plan resource.
 json planned(httplib::Client& client, const std::string& forest_name) {
-    const auto forest = create_forest(client, instance(forest_name));
+    const auto forest = create_forest(client, view_instance(forest_name));
     const auto plan = submit_plan(client, forest, {{"algorithm", "memetic"}, {"seed", 2}, {"generations", 40}});
     const json done = wait_for_plan(client, plan);
     EXPECT_EQ(done["status"], "succeeded") << done.dump();
@@ -108,7 +108,7 @@ TEST(ViewRoutes, PicturesOfAPlanAndAForest) {
 TEST(ViewRoutes, RouteOfAPlanWithoutResultIsAConflict) {
     ViewServer server;
     auto client = server.client();
-    const auto forest = create_forest(*client, instance("case3-s01"));
+    const auto forest = create_forest(*client, view_instance("case3-s01"));
     const auto id = submit_plan(*client, forest, {{"algorithm", "ga"}, {"generations", 100000}, {"time_limit_s", 30}});
     auto route = client->Get("/v1/plans/" + std::to_string(id) + "/route.svg");
     EXPECT_EQ(route->status, 409) << route->body;

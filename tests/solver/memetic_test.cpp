@@ -14,13 +14,13 @@ namespace {
 using testing::random_forest;
 using testing::RandomForestSpec;
 
-struct TinyCase {
+struct MemeticCase {
     int high, low, rounds;
     Crs crs;
     bool sortie_limit;
 };
 
-Forest make_forest(const TinyCase& c, std::uint64_t seed) {
+Forest make_forest(const MemeticCase& c, std::uint64_t seed) {
     RandomForestSpec spec;
     spec.high = c.high;
     spec.low = c.low;
@@ -37,7 +37,7 @@ SolveOptions memetic_options(std::uint64_t seed) {
     return options;
 }
 
-class MemeticVsExact : public ::testing::TestWithParam<TinyCase> {};
+class MemeticVsExact : public ::testing::TestWithParam<MemeticCase> {};
 
 TEST_P(MemeticVsExact, FindsTheOptimum) {
     for (std::uint64_t forest_seed = 1; forest_seed <= 3; ++forest_seed) {
@@ -54,16 +54,16 @@ TEST_P(MemeticVsExact, FindsTheOptimum) {
 
 INSTANTIATE_TEST_SUITE_P(TinyForests,
                          MemeticVsExact,
-                         ::testing::Values(TinyCase{3, 6, 1, Crs::planar, false},
-                                           TinyCase{3, 9, 2, Crs::planar, false},
-                                           TinyCase{2, 8, 3, Crs::planar, false},
-                                           TinyCase{4, 8, 2, Crs::wgs84, false},
-                                           TinyCase{0, 10, 2, Crs::planar, false},
-                                           TinyCase{3, 6, 1, Crs::planar, true},
-                                           TinyCase{3, 8, 2, Crs::planar, true},
-                                           TinyCase{2, 7, 3, Crs::wgs84, true}));
+                         ::testing::Values(MemeticCase{3, 6, 1, Crs::planar, false},
+                                           MemeticCase{3, 9, 2, Crs::planar, false},
+                                           MemeticCase{2, 8, 3, Crs::planar, false},
+                                           MemeticCase{4, 8, 2, Crs::wgs84, false},
+                                           MemeticCase{0, 10, 2, Crs::planar, false},
+                                           MemeticCase{3, 6, 1, Crs::planar, true},
+                                           MemeticCase{3, 8, 2, Crs::planar, true},
+                                           MemeticCase{2, 7, 3, Crs::wgs84, true}));
 
-class MemeticFeasible : public ::testing::TestWithParam<TinyCase> {};
+class MemeticFeasible : public ::testing::TestWithParam<MemeticCase> {};
 
 TEST_P(MemeticFeasible, PlanPassesCheckFeasible) {
     for (std::uint64_t seed = 1; seed <= 2; ++seed) {
@@ -81,14 +81,14 @@ TEST_P(MemeticFeasible, PlanPassesCheckFeasible) {
 
 INSTANTIATE_TEST_SUITE_P(RandomForests,
                          MemeticFeasible,
-                         ::testing::Values(TinyCase{10, 50, 2, Crs::planar, false},
-                                           TinyCase{8, 40, 3, Crs::wgs84, false},
-                                           TinyCase{10, 50, 2, Crs::planar, true},
-                                           TinyCase{6, 40, 1, Crs::wgs84, true},
-                                           TinyCase{0, 40, 2, Crs::planar, true}));
+                         ::testing::Values(MemeticCase{10, 50, 2, Crs::planar, false},
+                                           MemeticCase{8, 40, 3, Crs::wgs84, false},
+                                           MemeticCase{10, 50, 2, Crs::planar, true},
+                                           MemeticCase{6, 40, 1, Crs::wgs84, true},
+                                           MemeticCase{0, 40, 2, Crs::planar, true}));
 
 TEST(Memetic, SameSeedSamePlan) {
-    const Instance instance(make_forest(TinyCase{8, 40, 2, Crs::planar, true}, 4));
+    const Instance instance(make_forest(MemeticCase{8, 40, 2, Crs::planar, true}, 4));
     SolveOptions options = memetic_options(7);
     options.generations = 80;
     const SolveResult first = run_memetic(instance, options);
@@ -104,7 +104,7 @@ TEST(Memetic, SameSeedSamePlan) {
 }
 
 TEST(Memetic, StopTokenEndsTheRunWithTheBestSoFar) {
-    const Instance instance(make_forest(TinyCase{10, 60, 2, Crs::planar, false}, 2));
+    const Instance instance(make_forest(MemeticCase{10, 60, 2, Crs::planar, false}, 2));
     std::stop_source source;
     SolveOptions options = memetic_options(1);
     options.generations = 100000;
@@ -119,7 +119,7 @@ TEST(Memetic, StopTokenEndsTheRunWithTheBestSoFar) {
 }
 
 TEST(Memetic, StopBeforeTheStartStillGivesAPlan) {
-    const Instance instance(make_forest(TinyCase{5, 20, 2, Crs::planar, false}, 3));
+    const Instance instance(make_forest(MemeticCase{5, 20, 2, Crs::planar, false}, 3));
     std::stop_source source;
     source.request_stop();
     SolveOptions options = memetic_options(1);
@@ -131,7 +131,7 @@ TEST(Memetic, StopBeforeTheStartStillGivesAPlan) {
 }
 
 TEST(Memetic, ReportsProgressOncePerGeneration) {
-    const Instance instance(make_forest(TinyCase{5, 25, 2, Crs::planar, false}, 5));
+    const Instance instance(make_forest(MemeticCase{5, 25, 2, Crs::planar, false}, 5));
     SolveOptions options = memetic_options(3);
     options.generations = 40;
     int calls = 0, last_generation = 0;
@@ -149,8 +149,8 @@ TEST(Memetic, ReportsProgressOncePerGeneration) {
 }
 
 TEST(Memetic, HandlesForestsWithoutLowOrHighPoints) {
-    for (const TinyCase& c : {TinyCase{5, 0, 2, Crs::planar, false}, TinyCase{0, 0, 3, Crs::planar, false},
-                              TinyCase{1, 0, 1, Crs::wgs84, true}, TinyCase{0, 1, 3, Crs::planar, false}}) {
+    for (const MemeticCase& c : {MemeticCase{5, 0, 2, Crs::planar, false}, MemeticCase{0, 0, 3, Crs::planar, false},
+                              MemeticCase{1, 0, 1, Crs::wgs84, true}, MemeticCase{0, 1, 3, Crs::planar, false}}) {
         const Instance instance(make_forest(c, 1));
         const SolveResult result = run_memetic(instance, memetic_options(1));
         EXPECT_TRUE(check_feasible(instance, result.plan).empty());
@@ -159,7 +159,7 @@ TEST(Memetic, HandlesForestsWithoutLowOrHighPoints) {
 }
 
 TEST(Memetic, HonoursTheTimeLimit) {
-    const Instance instance(make_forest(TinyCase{20, 180, 2, Crs::planar, false}, 1));
+    const Instance instance(make_forest(MemeticCase{20, 180, 2, Crs::planar, false}, 1));
     SolveOptions options = memetic_options(1);
     options.generations = 10000000;
     options.time_limit = std::chrono::milliseconds(300);

@@ -19,7 +19,7 @@ namespace {
 using testing::fleet_best_known_km;
 using testing::fleet_forest;
 
-std::string describe(const std::vector<std::string>& problems) {
+std::string nofly_problems(const std::vector<std::string>& problems) {
     std::string text;
     for (const std::string& problem : problems) text += problem + "\n";
     return text;
@@ -88,7 +88,7 @@ TEST(NoFlyPlans, ExactProvesTheBestKnownOptimaOfNoflyCase1) {
         options.algorithm = Algorithm::exact;
         const SolveResult result = solve(instance, options);
         EXPECT_NEAR(result.plan.total_km, fleet_best_known_km(name), 1e-5) << name;
-        EXPECT_EQ(describe(check_feasible(instance, result.plan)), "") << name;
+        EXPECT_EQ(nofly_problems(check_feasible(instance, result.plan)), "") << name;
         ASSERT_TRUE(result.plan.certificate.has_value()) << name;
         EXPECT_TRUE(result.plan.certificate->proven_optimal) << name;
         EXPECT_EQ(validator_status(name, forest, result.plan), 0) << name;
@@ -106,7 +106,7 @@ TEST(NoFlyPlans, MemeticReachesTheOptimaWithSeveralSeeds) {
             options.target_km = best - 1e-6;
             const SolveResult result = solve(instance, options);
             EXPECT_LE(result.plan.total_km, best + 1e-5) << name << " seed " << seed;
-            EXPECT_EQ(describe(check_feasible(instance, result.plan)), "") << name << " seed " << seed;
+            EXPECT_EQ(nofly_problems(check_feasible(instance, result.plan)), "") << name << " seed " << seed;
         }
     }
 }
@@ -119,7 +119,7 @@ TEST(NoFlyPlans, ALargerZoneForestPlansAroundTheZones) {
     options.algorithm = Algorithm::memetic;
     options.generations = 40;
     const SolveResult result = solve(instance, options);
-    EXPECT_EQ(describe(check_feasible(instance, result.plan)), "");
+    EXPECT_EQ(nofly_problems(check_feasible(instance, result.plan)), "");
     std::size_t corners = 0;
     for (const Round& round : result.plan.rounds)
         for (const Sortie& sortie : round.sorties) corners += sortie.path.size() - sortie.stops.size() - 2;
@@ -138,16 +138,16 @@ TEST(NoFlyPlans, OurOwnCheckRefusesAPathThatCrossesAZone) {
     plan.rounds.resize(1);
     plan.rounds[0].sorties.push_back(Sortie{{1}, 0, 0, 1, {}});
     evaluate(instance, plan);
-    EXPECT_EQ(describe(check_feasible(instance, plan)), "");  // no path: the instance's detours
+    EXPECT_EQ(nofly_problems(check_feasible(instance, plan)), "");  // no path: the instance's detours
     with_paths(instance, plan);
     ASSERT_EQ(plan.rounds[0].sorties[0].path.size(), 7u);
-    EXPECT_EQ(describe(check_feasible(instance, plan)), "");
+    EXPECT_EQ(nofly_problems(check_feasible(instance, plan)), "");
 
     // Straight through the airfield, with the km it would have.
     Plan straight = plan;
     straight.rounds[0].sorties[0].path = {{0, 0}, {10, 0}, {0, 0}};
     straight.rounds[0].sorties[0].km = straight.rounds[0].km = straight.total_km = 20;
-    const std::string problems = describe(check_feasible(instance, straight));
+    const std::string problems = nofly_problems(check_feasible(instance, straight));
     EXPECT_NE(problems.find("round 1 sortie 1 path enters no-fly zone 'airfield' between path vertices 0 and 1"),
               std::string::npos)
         << problems;
@@ -156,18 +156,18 @@ TEST(NoFlyPlans, OurOwnCheckRefusesAPathThatCrossesAZone) {
     Plan cut = plan;
     std::vector<Coord>& path = cut.rounds[0].sorties[0].path;
     path[2].y = -path[2].y;
-    EXPECT_NE(describe(check_feasible(instance, cut)).find("enters no-fly zone 'airfield'"), std::string::npos);
+    EXPECT_NE(nofly_problems(check_feasible(instance, cut)).find("enters no-fly zone 'airfield'"), std::string::npos);
 
     Plan skipped = plan;
     skipped.rounds[0].sorties[0].path = {{0, 0}, {4, 1}, {0, 0}};
-    EXPECT_NE(describe(check_feasible(instance, skipped)).find("does not pass through its stops in order"),
+    EXPECT_NE(nofly_problems(check_feasible(instance, skipped)).find("does not pass through its stops in order"),
               std::string::npos);
     Plan elsewhere = plan;
     elsewhere.rounds[0].sorties[0].path.front() = {1, 0};
-    EXPECT_NE(describe(check_feasible(instance, elsewhere)).find("does not start at its base"), std::string::npos);
+    EXPECT_NE(nofly_problems(check_feasible(instance, elsewhere)).find("does not start at its base"), std::string::npos);
     Plan longer = plan;
     longer.rounds[0].sorties[0].path.insert(longer.rounds[0].sorties[0].path.begin() + 1, Coord{0, 5});
-    EXPECT_NE(describe(check_feasible(instance, longer)).find("km long, the sortie reports"), std::string::npos);
+    EXPECT_NE(nofly_problems(check_feasible(instance, longer)).find("km long, the sortie reports"), std::string::npos);
 }
 
 }  // namespace

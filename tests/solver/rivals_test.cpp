@@ -28,7 +28,7 @@ SolveOptions small_run(Algorithm algorithm, std::uint64_t seed) {
     return options;
 }
 
-std::string describe(const std::vector<std::string>& problems) {
+std::string rival_problems(const std::vector<std::string>& problems) {
     std::string text;
     for (const auto& problem : problems) text += problem + "\n";
     return text;
@@ -63,7 +63,7 @@ TEST(Rivals, FeasiblePlansOnRandomForests) {
                     SCOPED_TRACE(name_of(rival) + " rounds " + std::to_string(rounds) + (limited ? " limited" : "") +
                                  " seed " + std::to_string(seed));
                     const SolveResult result = solve(instance, small_run(rival, seed));
-                    EXPECT_EQ(describe(check_feasible(instance, result.plan)), "");
+                    EXPECT_EQ(rival_problems(check_feasible(instance, result.plan)), "");
                     EXPECT_EQ(result.population, 8);
                     EXPECT_EQ(result.generations, 40);
                     EXPECT_EQ(result.generations_run, 40);
@@ -89,7 +89,7 @@ TEST(Rivals, EdgeForests) {
                 SCOPED_TRACE(name_of(rival) + " " + std::to_string(high) + "+" + std::to_string(low) + " rounds " +
                              std::to_string(rounds));
                 const SolveResult result = solve(instance, small_run(rival, 8));
-                EXPECT_EQ(describe(check_feasible(instance, result.plan)), "");
+                EXPECT_EQ(rival_problems(check_feasible(instance, result.plan)), "");
                 EXPECT_EQ(result.plan.rounds.size(), static_cast<std::size_t>(rounds));
             }
         }
@@ -136,7 +136,7 @@ TEST(Rivals, StopTokenEndsTheRunWithTheBestSoFar) {
         EXPECT_TRUE(result.stopped);
         EXPECT_EQ(result.generations_run, 7);
         EXPECT_EQ(result.best_km_per_generation.size(), 7u);
-        EXPECT_EQ(describe(check_feasible(instance, result.plan)), "");
+        EXPECT_EQ(rival_problems(check_feasible(instance, result.plan)), "");
         EXPECT_NEAR(result.plan.total_km, result.best_km_per_generation.back(), 1e-9);
     }
 }
@@ -153,7 +153,7 @@ TEST(Rivals, StopBeforeStartStillGivesAPlan) {
         const SolveResult result = solve(instance, options);
         EXPECT_TRUE(result.stopped);
         EXPECT_EQ(result.generations_run, 0);
-        EXPECT_EQ(describe(check_feasible(instance, result.plan)), "");
+        EXPECT_EQ(rival_problems(check_feasible(instance, result.plan)), "");
     }
 }
 
@@ -178,7 +178,7 @@ TEST(Rivals, TimeLimitEndsALongRun) {
         // Generous: the machine may be busy, but a run that ignored the limit would take hours.
         EXPECT_LT(elapsed, std::chrono::seconds(5));
         EXPECT_GT(last_fraction, 0.5);
-        EXPECT_EQ(describe(check_feasible(instance, result.plan)), "");
+        EXPECT_EQ(rival_problems(check_feasible(instance, result.plan)), "");
     }
 }
 
@@ -191,7 +191,7 @@ TEST(Rivals, ZeroTimeLimitRunsNoGeneration) {
         options.time_limit = std::chrono::milliseconds(0);
         const SolveResult result = solve(instance, options);
         EXPECT_EQ(result.generations_run, 0);
-        EXPECT_EQ(describe(check_feasible(instance, result.plan)), "");
+        EXPECT_EQ(rival_problems(check_feasible(instance, result.plan)), "");
     }
 }
 
