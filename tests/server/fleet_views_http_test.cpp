@@ -23,7 +23,6 @@ const char* kDistrict = R"({"name": "district", "crs": "wgs84", "rounds": 2,
              {"name": "L1", "level": "low", "lon": 8.25, "lat": 48.50},
              {"name": "L2", "level": "low", "lon": 8.55, "lat": 48.50}]})";
 
-std::string plan_url(std::int64_t id) { return "/v1/plans/" + std::to_string(id); }
 
 TEST(FleetViewsHttp, EveryViewOfAFleetPlanShowsBasesUavsAndTheZone) {
     TempDir dir;

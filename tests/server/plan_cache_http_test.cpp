@@ -9,7 +9,6 @@
 namespace lookout::testing {
 namespace {
 
-std::string instance(const std::string& name) { return read_text(source_dir() / "bench" / "instances" / (name + ".json")); }
 
 class PlanCacheHttp : public ::testing::Test {
   protected:
@@ -17,7 +16,7 @@ class PlanCacheHttp : public ::testing::Test {
     TestServer server_{dir_.file("lookout.db")};
     std::unique_ptr<httplib::Client> client_ = server_.client();
 
-    std::int64_t forest_ = create_forest(*client_, instance("case1-s01"));
+    std::int64_t forest_ = create_forest(*client_, bench_instance("case1-s01"));
 
     // A finished plan's URL.
     std::string finished_plan() {

@@ -13,7 +13,6 @@ namespace {
 
 std::string plans_instance(const std::string& name) { return read_text(source_dir() / "bench" / "instances" / (name + ".json")); }
 
-std::string plan_url(std::int64_t id) { return "/v1/plans/" + std::to_string(id); }
 
 int count_rows(const std::string& db_path, const char* table) {
     db::Connection connection(test_database(db_path));
@@ -23,7 +22,6 @@ int count_rows(const std::string& db_path, const char* table) {
 }
 
 // A plan that keeps a worker busy until it is cancelled (or 30 s pass).
-const json kLongPlan = {{"algorithm", "ga"}, {"generations", 100000}, {"time_limit_s", 30}};
 
 class PlansHttp : public ::testing::Test {
   protected:

@@ -16,7 +16,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string plan_url(std::int64_t id) { return "/v1/plans/" + std::to_string(id); }
 
 // Polls until `ready` holds for the answer of GET path, or the timeout passes.
 template <class Ready>

@@ -20,14 +20,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const json kLongPlan = {{"algorithm", "ga"}, {"generations", 100000}, {"time_limit_s", 30}};
 const json kShortPlan = {{"algorithm", "ga"}, {"generations", 5}};
 
-std::string instance(const std::string& name) {
-    return read_text(source_dir() / "bench" / "instances" / (name + ".json"));
-}
 
-std::string plan_url(std::int64_t id) { return "/v1/plans/" + std::to_string(id); }
 
 std::int64_t count_plans(const std::string& database) {
     db::Connection connection(database);
@@ -83,7 +78,7 @@ TEST(Health, NamesTheDatabaseBackend) {
 TEST_F(Replicas, APlanQueuedOnOneIsSolvedByTheOther) {
     LOOKOUT_POSTGRES_ONLY("two replicas on one database");
     start(0, 1);  // a has no workers: only b can solve
-    const auto forest = create_forest(*client_a_, instance("case1-s01"));
+    const auto forest = create_forest(*client_a_, bench_instance("case1-s01"));
     std::vector<std::int64_t> plans;
     for (int seed = 1; seed <= 4; ++seed) {
         json request = kShortPlan;
@@ -102,7 +97,7 @@ TEST_F(Replicas, APlanQueuedOnOneIsSolvedByTheOther) {
 TEST_F(Replicas, ACancelSentToOneStopsThePlanRunningOnTheOther) {
     LOOKOUT_POSTGRES_ONLY("two replicas on one database");
     start(0, 1);
-    const auto forest = create_forest(*client_a_, instance("case3-s01"));
+    const auto forest = create_forest(*client_a_, bench_instance("case3-s01"));
     const auto id = submit_plan(*client_a_, forest, kLongPlan);
     wait_until_running(*client_b_, id);
     ASSERT_EQ(b_->app().config().workers, 1);
@@ -120,7 +115,7 @@ TEST_F(Replicas, ACancelSentToOneStopsThePlanRunningOnTheOther) {
 TEST_F(Replicas, OneIdempotencyKeySentToBothAtOnceMakesOnePlan) {
     LOOKOUT_POSTGRES_ONLY("two replicas on one database");
     start(1, 1);
-    const auto forest = create_forest(*client_a_, instance("case1-s01"));
+    const auto forest = create_forest(*client_a_, bench_instance("case1-s01"));
     const std::string path = "/v1/forests/" + std::to_string(forest) + "/plans";
     constexpr int kKeys = 5;
     for (int round = 0; round < kKeys; ++round) {
@@ -149,7 +144,7 @@ TEST_F(Replicas, APageCursorFromOneWorksOnTheOther) {
     LOOKOUT_POSTGRES_ONLY("two replicas on one database");
     start(1, 1);
     std::set<std::int64_t> created;
-    for (int i = 0; i < 5; ++i) created.insert(create_forest(i % 2 ? *client_b_ : *client_a_, instance("case1-s01")));
+    for (int i = 0; i < 5; ++i) created.insert(create_forest(i % 2 ? *client_b_ : *client_a_, bench_instance("case1-s01")));
     std::set<std::int64_t> seen;
     std::string cursor;
     for (int page = 0; page < 10; ++page) {
@@ -165,7 +160,7 @@ TEST_F(Replicas, APageCursorFromOneWorksOnTheOther) {
 TEST_F(Replicas, ADrainedReplicasPlanIsTakenOverAndTheOthersAreUntouched) {
     LOOKOUT_POSTGRES_ONLY("two replicas on one database");
     start(1, 1);
-    const auto forest = create_forest(*client_a_, instance("case3-s01"));
+    const auto forest = create_forest(*client_a_, bench_instance("case3-s01"));
     const auto first = submit_plan(*client_a_, forest, kLongPlan);
     const auto second = submit_plan(*client_a_, forest, kLongPlan);
     wait_until_running(*client_a_, first);

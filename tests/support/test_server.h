@@ -105,6 +105,17 @@ class TestServer {
     std::unique_ptr<server::App> app_;
 };
 
+// The API path of a plan.
+inline std::string plan_url(std::int64_t id) { return "/v1/plans/" + std::to_string(id); }
+
+// The forest document of bench/instances/<name>.json.
+inline std::string bench_instance(const std::string& name) {
+    return read_text(source_dir() / "bench" / "instances" / (name + ".json"));
+}
+
+// A plan request that runs until it is cancelled or stopped (its time limit is a guard).
+inline const json kLongPlan = {{"algorithm", "ga"}, {"generations", 100000}, {"time_limit_s", 30}};
+
 inline json body_json(const httplib::Result& result) {
     if (!result) return json();
     return json::parse(result->body, nullptr, false);
