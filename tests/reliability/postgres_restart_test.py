@@ -135,10 +135,6 @@ def main(binary):
     scratch = tempfile.mkdtemp(prefix="lookout-pg-restart-")
     with Cluster() as pg:
         url = pg.create_database("lookout_restart")
-        # The test cluster acknowledges commits before their WAL is written (fast, and
-        # right while the server never crashes); this test crashes it on purpose, so its
-        # database commits as a production server does.
-        pg.psql("ALTER DATABASE lookout_restart SET synchronous_commit = on")
         replicas = [Service(binary, url, *REPLICA_FLAGS, log_path=os.path.join(scratch, f"replica{i}.log"))
                     for i in range(2)]
         try:

@@ -22,8 +22,9 @@ from service import ROOT, Service, load_forest, temp_db, wait_plans
 
 FORESTS = ("case1-s01", "case2-s01", "case3-s01")
 PLANS = 30
-# Deterministic (no time limit), about a second each on an idle core.
-REQUEST = {"algorithm": "msga", "population": 100, "generations": 2500}
+# Deterministic (no time limit), about a second each on an idle core: long enough that a
+# kill lands inside a plan, not after it.
+REQUEST = {"algorithm": "msga", "population": 100, "generations": 10000}
 LEASE_SECONDS = 3
 REPLICA_FLAGS = ["--workers", "1", "--lease-seconds", str(LEASE_SECONDS), "--progress-interval-ms", "200"]
 VALIDATOR = os.path.join(ROOT, "tests", "tools", "validate_solution.py")
@@ -114,10 +115,11 @@ def start_together(replicas):
         raise RuntimeError("replicas did not start: " + "; ".join(errors))
 
 
-def running_on(pg, url, service):
+def running_on(pg, url, service, before_percent=100):
     """Ids of the plans the replica runs now (its lease owner, host:pid:start, names its
-    process id)."""
-    rows = pg.psql("SELECT id, lease_owner FROM plans WHERE status = 'running' AND generation > 0", url)
+    process id) that have reported progress, below before_percent of their generations."""
+    rows = pg.psql("SELECT id, lease_owner FROM plans WHERE status = 'running' AND generation > 0 "
+                   f"AND percent < {before_percent}", url)
     return [int(pid) for pid, owner in rows if f":{service.proc.pid}:" in (owner or "")]
 
 
@@ -133,10 +135,16 @@ def kill_mid_job(pg, url, service, min_succeeded, timeout=60):
         if service.proc.poll() is not None:
             raise AssertionError(f"replica on port {service.port} died by itself")
         if succeeded(pg, url) >= min_succeeded:
-            running = running_on(pg, url, service)
+            # Well inside a plan, so that the kill lands before the plan ends.
+            owner_pid = service.proc.pid
+            running = running_on(pg, url, service, before_percent=60)
             if running:
                 service.kill9()
-                return running
+                # What the database still holds as running under the dead process: the
+                # plans it was killed in (one that ended between the look and the kill
+                # is not).
+                rows = pg.psql("SELECT id, lease_owner FROM plans WHERE status = 'running'", url)
+                return [int(pid) for pid, owner in rows if f":{owner_pid}:" in (owner or "")]
         time.sleep(0.05)
     raise AssertionError(f"replica on port {service.port} never ran a plan after {min_succeeded} succeeded")
 
@@ -214,7 +222,7 @@ def main(binary):
           f"same convergence row count: {same_rows}/{PLANS}")
     print(f"same document from the restarted replica: {same_document}/{PLANS}; validator OK: {valid}/{PLANS}")
     ok = (statuses == ["succeeded"] and once == PLANS and left_succeeded == 0 and
-          rerun == sorted(killed_b + killed_c) and
+          killed_b and killed_c and rerun == sorted(killed_b + killed_c) and
           counts == expected_counts and counts["plans"] == PLANS and
           same_result == PLANS and same_curve == PLANS and same_rows == PLANS and
           same_document == PLANS and valid == PLANS)

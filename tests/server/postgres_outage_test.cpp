@@ -41,7 +41,7 @@ TEST(PostgresOutage, AnswersAre503MeanwhileAndNothingAcceptedIsLost) {
     // About two seconds of solving: it ends while the database is away.
     const auto plan = submit_plan(*client, forest, {{"algorithm", "ga"}, {"generations", 100000}, {"time_limit_s", 2}});
     const auto running = wait_for(*client, plan_url(plan), [](const httplib::Response& answer) {
-        return json::parse(answer.body, nullptr, false).value("status", "") == "running";
+        return answer.status == 200 && json::parse(answer.body, nullptr, false).value("status", "") == "running";
     });
     ASSERT_TRUE(running);
 

@@ -7,7 +7,9 @@
 #   postgres.sh restart DIR stop and start the same cluster on the same port (data kept)
 #   postgres.sh halt DIR    stop it, keeping DIR for a later restart
 # As root the server runs as the postgres user (PostgreSQL refuses to run as root).
-# fsync is off: the tests need a real server, not durability across power loss.
+# fsync is off: the tests need a real server, not durability across power loss. Commits
+# stay synchronous: tests kill the server (halt, restart: an immediate stop) and must
+# find every acknowledged commit afterwards, as on a production server.
 set -euo pipefail
 action=${1:?usage: postgres.sh start|stop|restart|halt DIR}
 dir=${2:?usage: postgres.sh start|stop|restart|halt DIR}
@@ -39,7 +41,7 @@ start_server() {
     port=$(cat "$dir/port")
     data=$(cluster)
     as_owner "$bindir/pg_ctl" -D "$data/data" -l "$data/server.log" -w -t 60 \
-        -o "-c listen_addresses=127.0.0.1 -p $port -k $data/socket -c fsync=off -c synchronous_commit=off -c full_page_writes=off -c max_connections=300" \
+        -o "-c listen_addresses=127.0.0.1 -p $port -k $data/socket -c fsync=off -c full_page_writes=off -c max_connections=300" \
         start >/dev/null
 }
 

@@ -182,7 +182,10 @@ inline int raw_status(const std::string& answer) {
 }
 
 inline bool is_finished(const json& plan) {
-    const auto status = plan.value("status", "");
+    // A problem+json answer (the database away) has a numeric status: not a plan.
+    const auto found = plan.find("status");
+    if (found == plan.end() || !found->is_string()) return false;
+    const auto& status = found->get_ref<const std::string&>();
     return status == "succeeded" || status == "failed" || status == "cancelled";
 }
 
