@@ -94,7 +94,7 @@ class Memetic {
     }
 
     Individual educate(RoundOrders orders) {
-        const double km = local_search_.run(orders, rng_);
+        const double km = local_search_.run(orders, rng_, [this] { return out_of_time() || stopped(); });
         return make_individual(instance_, std::move(orders), km);
     }
 

@@ -171,5 +171,24 @@ TEST(Memetic, HonoursTheTimeLimit) {
     EXPECT_TRUE(check_feasible(instance, result.plan).empty());
 }
 
+TEST(Memetic, HonoursTheTimeLimitInsideOneLongDescent) {
+    // 1000 points whose sorties the battery cuts: one descent from a random order takes
+    // minutes here (every tried move re-cuts its round), so the limit must reach inside it.
+    RandomForestSpec spec;
+    spec.high = 100;
+    spec.low = 900;
+    spec.side_km = 40;
+    spec.max_sortie_km = 5 * spec.side_km;
+    const Instance instance(random_forest(spec, 1));
+    SolveOptions options = memetic_options(1);
+    options.generations = 10000000;
+    options.time_limit = std::chrono::milliseconds(300);
+    const auto start = std::chrono::steady_clock::now();
+    const SolveResult result = run_memetic(instance, options);
+    const auto elapsed = std::chrono::steady_clock::now() - start;
+    EXPECT_LT(elapsed, std::chrono::seconds(10));
+    EXPECT_TRUE(check_feasible(instance, result.plan).empty());
+}
+
 }  // namespace
 }  // namespace lookout::solver
