@@ -73,7 +73,9 @@ add_test(NAME solver_has_no_io_includes
 # validator (tests/tools/validate_solution.py).
 add_test(NAME validate_bench_instances
     COMMAND ${PROJECT_SOURCE_DIR}/tests/validate_instances.sh $<TARGET_FILE:lookout> ${PROJECT_SOURCE_DIR})
-set_tests_properties(validate_bench_instances PROPERTIES LABELS validator TIMEOUT 600)
+# COST: the long tests start first, so that a parallel ctest packs the short ones beside
+# them instead of waiting on one long test at the end (a fresh clone has no timings).
+set_tests_properties(validate_bench_instances PROPERTIES LABELS validator TIMEOUT 600 COST 1000)
 # The validator copy equals the bench kit's, where the kit sits beside the project.
 add_test(NAME validator_copy_matches_kit
     COMMAND ${PROJECT_SOURCE_DIR}/tests/validator_copy.sh ${PROJECT_SOURCE_DIR})
@@ -94,7 +96,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(check crash drain bad_input slow_clients write_lock http_front xml_names nginx_proxy storage readonly)
     add_test(NAME reliability_${check}
         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reliability/${check}_test.py $<TARGET_FILE:lookout>)
-    set_tests_properties(reliability_${check} PROPERTIES LABELS reliability TIMEOUT 600)
+    set_tests_properties(reliability_${check} PROPERTIES LABELS reliability TIMEOUT 600 COST 100)
 endforeach()
 
 # GIS clients (GDAL's ogr2ogr/ogrinfo) against a real `lookout serve`: round trips that
@@ -129,5 +131,5 @@ endif()
 foreach(check replicas_crash postgres_restart haproxy_replicas)
     add_test(NAME reliability_${check}
         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reliability/${check}_test.py $<TARGET_FILE:lookout>)
-    set_tests_properties(reliability_${check} PROPERTIES LABELS "reliability;postgres" TIMEOUT 600)
+    set_tests_properties(reliability_${check} PROPERTIES LABELS "reliability;postgres" TIMEOUT 600 COST 200)
 endforeach()
