@@ -17,6 +17,12 @@ option(LOOKOUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # reports false -Warray-bounds/-Wstringop-overflow errors under -Werror (GCC bugs
 # 105329, 105651), and ccache does not cache a PCH build without sloppiness settings.
 option(LOOKOUT_PCH "Precompile the heavy third-party headers" OFF)
+# scripts/run and scripts/test build unity batches (-DCMAKE_UNITY_BUILD=ON: 8 files per
+# compiler run): most of a cold build is each file compiling nlohmann/json, httplib and
+# GoogleTest code of its own, which a batch compiles once. A name in a file's anonymous
+# namespace must then differ from those of the other files of its library. A static
+# library compiles without waiting for those it links, so that every core has work.
+set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 
 # Shared compile settings: every target links this PRIVATE.
 add_library(lookout_options INTERFACE)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <stdexcept>
 
@@ -16,14 +17,18 @@ const solver::Point& point_of(const solver::Forest& forest, int node) {
     return forest.points[static_cast<std::size_t>(node - 1)];
 }
 
-// A path stores the stops' own coordinates; the tolerance only absorbs a decimal round
-// trip through a stored document.
+}  // namespace
+
 bool same_place(solver::Coord a, solver::Coord b) {
-    const double scale = std::max({1.0, std::fabs(a.x), std::fabs(a.y)});
-    return std::fabs(a.x - b.x) <= 1e-12 * scale && std::fabs(a.y - b.y) <= 1e-12 * scale;
+    const double tolerance = 1e-9 * std::max({1.0, std::fabs(b.x), std::fabs(b.y)});
+    return std::fabs(a.x - b.x) <= tolerance && std::fabs(a.y - b.y) <= tolerance;
 }
 
-}  // namespace
+std::string format_number(double value, const char* format) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, format, value);
+    return buffer;
+}
 
 const solver::Base& base_of(const solver::Forest& forest, const solver::Sortie& sortie) {
     if (sortie.base < 0 || sortie.base >= static_cast<int>(forest.bases.size()))

@@ -1,7 +1,6 @@
 #include "api/kml.h"
 
 #include <array>
-#include <cstdio>
 #include <sstream>
 
 #include "api/flights.h"
@@ -11,20 +10,15 @@ namespace lookout::api {
 namespace {
 
 // route.svg's round colours as KML aabbggrr.
-constexpr std::array<const char*, 8> kRoundColours = {"ffb4771f", "ff2827d6", "ff2ca02c", "ff0e7fff",
+constexpr std::array<const char*, 8> kKmlRoundColours = {"ffb4771f", "ff2827d6", "ff2ca02c", "ff0e7fff",
                                                       "ffbd6794", "ff4b568c", "ffc277e3", "ffcfbe17"};
 
-std::string number(double value, const char* format) {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, format, value);
-    return buffer;
-}
 std::string tuple(solver::Coord at, double alt_m) {
-    std::string out = number(at.x, "%.8f");
+    std::string out = format_number(at.x, "%.8f");
     out += ',';
-    out += number(at.y, "%.8f");
+    out += format_number(at.y, "%.8f");
     out += ',';
-    out += number(alt_m, "%.1f");
+    out += format_number(alt_m, "%.1f");
     return out;
 }
 
@@ -83,11 +77,11 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
     std::ostringstream out;
     out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
         << "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n<name>" << xml_escape(forest.name)
-        << "</name>\n<description>" << xml_escape("Patrol plan: " + number(plan.total_km, "%.2f") + " km over " +
+        << "</name>\n<description>" << xml_escape("Patrol plan: " + format_number(plan.total_km, "%.2f") + " km over " +
                                                   std::to_string(plan.rounds.size()) + " rounds")
         << "</description>\n";
     for (std::size_t r = 0; r < plan.rounds.size(); ++r)
-        out << "<Style id=\"round-" << r + 1 << "\"><LineStyle><color>" << kRoundColours[r % kRoundColours.size()]
+        out << "<Style id=\"round-" << r + 1 << "\"><LineStyle><color>" << kKmlRoundColours[r % kKmlRoundColours.size()]
             << "</color><width>3</width></LineStyle></Style>\n";
     // High points (every round) red and larger, low points (once a day) yellow, the base white.
     out << "<Style id=\"point-high\"><IconStyle><color>ff0000ff</color><scale>1.2</scale><Icon><href>"
@@ -108,7 +102,7 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
     write_zones(out, forest);
     for (std::size_t r = 0; r < plan.rounds.size(); ++r) {
         const auto& round = plan.rounds[r];
-        out << "<Folder><name>Round " << r + 1 << "</name><description>" << number(round.km, "%.2f") << " km in "
+        out << "<Folder><name>Round " << r + 1 << "</name><description>" << format_number(round.km, "%.2f") << " km in "
             << round.sorties.size() << (round.sorties.size() == 1 ? " sortie" : " sorties") << "</description>\n";
         for (std::size_t s = 0; s < round.sorties.size(); ++s) {
             const auto& sortie = round.sorties[s];
@@ -116,7 +110,7 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
             for (int node : sortie.stops) stops += (stops.empty() ? "" : ", ") + point_of(node).name;
             const std::string who = fleet ? uav_label(forest, sortie.base, sortie.uav) + ", " : "";
             out << "<Placemark><name>Round " << r + 1 << ", sortie " << s + 1 << "</name><description>"
-                << xml_escape(number(sortie.km, "%.2f") + " km: " + who + "base, " + stops + ", base") << "</description><styleUrl>#"
+                << xml_escape(format_number(sortie.km, "%.2f") + " km: " + who + "base, " + stops + ", base") << "</description><styleUrl>#"
                 << (by_uav ? "uav-" + std::to_string(uav_key(forest, sortie) + 1) : "round-" + std::to_string(r + 1))
                 << "</styleUrl>";
             if (fleet)
@@ -124,12 +118,12 @@ std::string route_kml(const solver::Forest& input, const solver::Plan& plan, con
                                       {"sortie", std::to_string(s + 1)},
                                       {"base", base_of(forest, sortie).name},
                                       {"uav", std::to_string(sortie.uav)},
-                                      {"km", number(sortie.km, "%.3f")},
+                                      {"km", format_number(sortie.km, "%.3f")},
                                       {"stops", std::to_string(sortie.stops.size())}});
             else
                 out << extended_data({{"round", std::to_string(r + 1)},
                                       {"sortie", std::to_string(s + 1)},
-                                      {"km", number(sortie.km, "%.3f")},
+                                      {"km", format_number(sortie.km, "%.3f")},
                                       {"stops", std::to_string(sortie.stops.size())}});
             // Along the flown path: the base on the ground, stops and zone corners at altitude.
             out << "<LineString><tessellate>1</tessellate><altitudeMode>relativeToGround</altitudeMode><coordinates>";

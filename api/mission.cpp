@@ -1,7 +1,6 @@
 #include "api/mission.h"
 
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <vector>
 
@@ -58,17 +57,12 @@ json simple_item(int jump_id, int command, std::vector<json> params, double alt_
             {"AltitudeMode", kAltitudeModeRelative}};
 }
 
-std::string number(double value, const char* format = "%.8f") {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, format, value);
-    return buffer;
-}
 
 std::string wpl_line(int index, bool current, int frame, int command, solver::Coord at, double alt_m) {
     std::string line = std::to_string(index);
     for (const std::string& field : {std::string(current ? "1" : "0"), std::to_string(frame), std::to_string(command),
                                      std::string("0"), std::string("0"), std::string("0"), std::string("0"),
-                                     number(at.y), number(at.x), number(alt_m, "%.2f"), std::string("1")}) {
+                                     format_number(at.y), format_number(at.x), format_number(alt_m, "%.2f"), std::string("1")}) {
         line += '\t';
         line += field;
     }
@@ -103,7 +97,7 @@ MissionOptions parse_mission_query(std::optional<std::string_view> alt_m) {
         throw ValidationError(400, "Invalid query parameter", {{"/alt_m", "must be a number of metres above home"}});
     if (!(value > 0 && value <= kMaxMissionAltM))
         throw ValidationError(422, "Query parameter out of range",
-                              {{"/alt_m", "must be greater than 0 and at most " + number(kMaxMissionAltM, "%.0f") +
+                              {{"/alt_m", "must be greater than 0 and at most " + format_number(kMaxMissionAltM, "%.0f") +
                                               " metres above home"}});
     options.alt_m = value;
     return options;
@@ -118,7 +112,7 @@ double query_number(const std::string& text, const char* name, double min, doubl
         throw ValidationError(400, "Invalid query parameter", {{pointer, std::string("must be a number of ") + unit}});
     if (value < min || value > max)
         throw ValidationError(422, "Query parameter out of range",
-                              {{pointer, "must be from " + number(min, "%g") + " to " + number(max, "%g") + " " + unit}});
+                              {{pointer, "must be from " + format_number(min, "%g") + " to " + format_number(max, "%g") + " " + unit}});
     return value;
 }
 

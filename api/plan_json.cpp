@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "api/flights.h"
 #include "solver/geometry.h"
 #include "solver/instance.h"
 #include "solver/plan.h"
@@ -108,13 +109,6 @@ json names_of(const solver::Forest& forest, const solver::Sortie& sortie) {
 solver::Coord stop_at(const solver::Forest& forest, const solver::Sortie& sortie, std::size_t index) {
     if (index >= sortie.stops.size()) return forest.bases[static_cast<std::size_t>(sortie.base)].at;
     return forest.points[static_cast<std::size_t>(sortie.stops[index] - 1)].at;
-}
-
-// A path vertex read back from a document in another unit (metres) may differ from the
-// stop in the last bits.
-bool same_place(solver::Coord a, solver::Coord b) {
-    const double tolerance = 1e-9 * std::max({1.0, std::abs(b.x), std::abs(b.y)});
-    return std::abs(a.x - b.x) <= tolerance && std::abs(a.y - b.y) <= tolerance;
 }
 
 // Km flown from the base to each stop, along the path where there is one (the detour

@@ -21,7 +21,7 @@ constexpr double kWidthPx = 800;
 constexpr double kMarginPx = 16;
 constexpr double kLegendRowPx = 22;
 // Tableau 10: distinct on white and for the common colour-vision deficiencies.
-constexpr std::array<const char*, 8> kRoundColours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+constexpr std::array<const char*, 8> kSvgRoundColours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                                       "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 // Sorties after the first of a round are dashed so that they stay apart in one colour.
 constexpr std::array<const char*, 4> kSortieDashes = {"10 4", "3 3", "12 4 3 4", "6 2"};
@@ -53,7 +53,7 @@ std::string move_to(double u, double v) { return path_command('M', u, v); }
 std::string line_to(double u, double v) { return path_command('L', u, v); }
 std::string km_text(double km) { return fixed(km, 2) + " km"; }
 
-const char* round_colour(std::size_t round) { return kRoundColours[round % kRoundColours.size()]; }
+const char* round_colour(std::size_t round) { return kSvgRoundColours[round % kSvgRoundColours.size()]; }
 
 // Forest coordinates -> km in a local frame -> viewBox pixels. For wgs84, a local
 // equirectangular projection about the centre of the forest (north up); planar

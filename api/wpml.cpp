@@ -3,7 +3,6 @@
 #include <zip.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -16,12 +15,6 @@ namespace {
 
 constexpr const char* kWpmlNamespace = "http://www.dji.com/wpmz/1.0.2";
 constexpr double kMaxDjiSpeedMs = 15;  // autoFlightSpeed's upper bound in the specification
-
-std::string number(double value, const char* format = "%.8f") {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, format, value);
-    return buffer;
-}
 
 std::string element(const char* name, const std::string& value) {
     return std::string("<wpml:") + name + ">" + value + "</wpml:" + name + ">";
@@ -39,11 +32,11 @@ const solver::Sortie& sortie_of(const solver::Plan& plan, int round, int sortie)
 std::string mission_config(const MissionOptions& options, double speed_ms) {
     return "<wpml:missionConfig>" + element("flyToWaylineMode", "safely") + element("finishAction", "goHome") +
            element("exitOnRCLost", "executeLostAction") + element("executeRCLostAction", "goBack") +
-           element("takeOffSecurityHeight", number(options.takeoff_m, "%.1f")) +
-           element("globalTransitionalSpeed", number(speed_ms, "%.1f")) + "</wpml:missionConfig>\n";
+           element("takeOffSecurityHeight", format_number(options.takeoff_m, "%.1f")) +
+           element("globalTransitionalSpeed", format_number(speed_ms, "%.1f")) + "</wpml:missionConfig>\n";
 }
 
-std::string coordinates(solver::Coord lonlat) { return number(lonlat.x) + "," + number(lonlat.y); }
+std::string coordinates(solver::Coord lonlat) { return format_number(lonlat.x) + "," + format_number(lonlat.y); }
 
 std::string document_head() {
     return std::string("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\" "
@@ -62,7 +55,7 @@ WpmlFiles wpml_files(const solver::Forest& input, const solver::Plan& plan, int 
     const solver::Forest forest = mission_forest(input, "A DJI WPML mission");
     const solver::Sortie& flight = sortie_of(plan, round, sortie);
     const double speed = std::min(kMaxDjiSpeedMs, forest.uav.speed_kmh ? *forest.uav.speed_kmh / 3.6 : options.cruise_speed_ms);
-    const std::string height = number(options.alt_m, "%.1f");
+    const std::string height = format_number(options.alt_m, "%.1f");
     const std::string config = mission_config(options, speed);
 
     WpmlFiles files;
@@ -71,7 +64,7 @@ WpmlFiles wpml_files(const solver::Forest& input, const solver::Plan& plan, int 
     kml += "<Folder>" + element("templateType", "waypoint") + element("templateId", "0") +
            "<wpml:waylineCoordinateSysParam>" + element("coordinateMode", "WGS84") +
            element("heightMode", "relativeToStartPoint") + "</wpml:waylineCoordinateSysParam>" +
-           element("autoFlightSpeed", number(speed, "%.1f")) + element("globalHeight", height) +
+           element("autoFlightSpeed", format_number(speed, "%.1f")) + element("globalHeight", height) +
            element("caliFlightEnable", "0") + element("gimbalPitchMode", "manual") +
            "<wpml:globalWaypointHeadingParam>" + element("waypointHeadingMode", "followWayline") +
            "</wpml:globalWaypointHeadingParam>" +
@@ -82,9 +75,9 @@ WpmlFiles wpml_files(const solver::Forest& input, const solver::Plan& plan, int 
     wpml = document_head() + config;
     // The executed distance: base -> stops -> base, as the plan counts it.
     wpml += "<Folder>" + element("templateId", "0") + element("executeHeightMode", "relativeToStartPoint") +
-            element("waylineId", "0") + element("distance", number(flight.km * 1000, "%.1f")) +
-            element("duration", number(flight.km * 1000 / speed, "%.1f")) +
-            element("autoFlightSpeed", number(speed, "%.1f")) + "\n";
+            element("waylineId", "0") + element("distance", format_number(flight.km * 1000, "%.1f")) +
+            element("duration", format_number(flight.km * 1000 / speed, "%.1f")) +
+            element("autoFlightSpeed", format_number(speed, "%.1f")) + "\n";
 
     // Every stop and, between them, the zone corners the flight turns around.
     const Flight path = lonlat_flight(input, flight);
@@ -99,7 +92,7 @@ WpmlFiles wpml_files(const solver::Forest& input, const solver::Plan& plan, int 
         kml += where + element("ellipsoidHeight", height) + element("height", height) + element("useGlobalHeight", "1") +
                element("useGlobalSpeed", "1") + element("useGlobalHeadingParam", "1") +
                element("useGlobalTurnParam", "1") + element("useStraightLine", "1") + "</Placemark>\n";
-        wpml += where + element("executeHeight", height) + element("waypointSpeed", number(speed, "%.1f")) +
+        wpml += where + element("executeHeight", height) + element("waypointSpeed", format_number(speed, "%.1f")) +
                 "<wpml:waypointHeadingParam>" + element("waypointHeadingMode", "followWayline") +
                 "</wpml:waypointHeadingParam><wpml:waypointTurnParam>" +
                 element("waypointTurnMode", "toPointAndStopWithDiscontinuityCurvature") +

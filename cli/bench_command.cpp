@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kUsage =
+constexpr const char* kBenchUsage =
     "usage: lookout bench FILES_OR_DIR... [--runs 50] [--population 20] [--generations 1000]\n"
     "                     [--algorithms ga,msga-mutation,msga-crossover,msga,memetic]\n"
     "                     [--best-known FILE] [--json OUT] [--time-limit SECONDS]\n"
@@ -281,7 +281,7 @@ int run_bench_command(const std::vector<std::string>& argv, std::ostream& out, s
                                   "convergence-svg", "certify-time-limit"},
                            {"help"});
         if (args.flag("help")) {
-            out << kUsage;
+            out << kBenchUsage;
             return 0;
         }
         options = parse_options(args);
@@ -316,7 +316,7 @@ int run_bench_command(const std::vector<std::string>& argv, std::ostream& out, s
             forests.push_back(std::move(runs));
         }
     } catch (const UsageError& e) {
-        err << "lookout bench: " << e.what() << "\n" << kUsage;
+        err << "lookout bench: " << e.what() << "\n" << kBenchUsage;
         return 2;
     }
 

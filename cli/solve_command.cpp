@@ -12,7 +12,7 @@
 namespace lookout::server {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kSolveUsage =
     "usage: lookout solve FOREST.json [--algorithm ga|msga|msga-mutation|msga-crossover|memetic|exact|\n"
     "                                   p-alns|iga|hgwode|imo-ga]\n"
     "                     [--seed N] [--population P] [--generations G] [--time-limit SECONDS] [--convergence]\n"
@@ -58,7 +58,7 @@ int run_solve_command(const std::vector<std::string>& argv, std::ostream& out, s
         const CliArgs args(argv, {"algorithm", "seed", "population", "generations", "time-limit", "certify-time-limit"},
                            {"convergence", "certify", "help"});
         if (args.flag("help")) {
-            out << kUsage;
+            out << kSolveUsage;
             return 0;
         }
         if (args.positional().size() != 1) throw UsageError("expected one forest file");
@@ -74,7 +74,7 @@ int run_solve_command(const std::vector<std::string>& argv, std::ostream& out, s
         out << api::solve_document(forest, request, result, seconds, args.flag("convergence")).dump(2) << "\n";
         return 0;
     } catch (const UsageError& e) {
-        err << "lookout solve: " << e.what() << "\n" << kUsage;
+        err << "lookout solve: " << e.what() << "\n" << kSolveUsage;
     } catch (const api::ValidationError& e) {
         print_errors(err, path.empty() ? "options" : path, e);
     } catch (const solver::InfeasibleInstance& e) {

@@ -6,3 +6,6 @@ file(GLOB LOOKOUT_GEO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(lookout_geo STATIC ${LOOKOUT_GEO_SOURCES})
 add_library(lookout::geo ALIAS lookout_geo)
 target_link_libraries(lookout_geo PUBLIC lookout_solver PRIVATE PkgConfig::PROJ lookout_options)
+# One file: a unity batch gains nothing, and GCC's -Wsubobject-linkage takes an included
+# .cpp for a header (its classes hold types of the file's anonymous namespace).
+set_target_properties(lookout_geo PROPERTIES UNITY_BUILD OFF)

@@ -32,8 +32,9 @@ lookout_install() {
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# Configures and builds Release in $LOOKOUT_BUILD; extra arguments go to cmake.
+# Configures and builds Release in $LOOKOUT_BUILD as unity batches (CMakeLists.txt says
+# why); extra arguments go to cmake.
 lookout_build() {
-    cmake -S "$LOOKOUT_ROOT" -B "$LOOKOUT_BUILD" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+    cmake -S "$LOOKOUT_ROOT" -B "$LOOKOUT_BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON "$@" >/dev/null
     cmake --build "$LOOKOUT_BUILD" -j "$(nproc)"
 }

@@ -33,6 +33,7 @@ json options_of(const db::Job& job) {
 }  // namespace
 
 std::string plan_path(db::JobId id) { return "/v1/plans/" + std::to_string(db::raw(id)); }
+std::string forest_path(db::ForestId id) { return "/v1/forests/" + std::to_string(db::raw(id)); }
 
 json forest_document(const db::StoredForest& stored) {
     json document = {{"id", db::raw(stored.id)}};

@@ -24,8 +24,12 @@ nlohmann::json point_document(const db::StoredPoint& point, const api::CoordFram
 nlohmann::json base_document(const db::StoredBase& base, const api::CoordFrame& frame);
 nlohmann::json zone_document(const db::StoredZone& zone, const api::CoordFrame& frame);
 
-// "/v1/plans/{id}", the plan resource's path.
+// "/v1/plans/{id}" and "/v1/forests/{id}", the resources' paths.
 std::string plan_path(db::JobId id);
+std::string forest_path(db::ForestId id);
+
+// The media type of GeoJSON (RFC 7946).
+inline constexpr const char* kGeoJson = "application/geo+json";
 
 // The plan resource: id, forest_id, status, algorithm, seed, options, progress,
 // timestamps, error, partial, attempts, links, and `result` (the plan document, spliced

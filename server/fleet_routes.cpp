@@ -14,7 +14,6 @@
 namespace lookout::server {
 namespace {
 
-std::string forest_path(db::ForestId id) { return "/v1/forests/" + std::to_string(db::raw(id)); }
 
 db::BaseId base_id(const Request& request) { return db::BaseId{path_id(request, 2, "base")}; }
 db::ZoneId zone_id(const Request& request) { return db::ZoneId{path_id(request, 2, "no-fly zone")}; }

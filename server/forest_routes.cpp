@@ -11,10 +11,6 @@
 namespace lookout::server {
 namespace {
 
-constexpr const char* kGeoJson = "application/geo+json";
-
-std::string forest_path(db::ForestId id) { return "/v1/forests/" + std::to_string(db::raw(id)); }
-
 db::PointId point_id(const Request& request) { return db::PointId{path_id(request, 2, "point")}; }
 
 // check_plannable over the forest after a change to points[index]; its pointers into

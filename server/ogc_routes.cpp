@@ -11,6 +11,7 @@
 #include "api/plan_json.h"
 #include "db/forest_store.h"
 #include "db/job_store.h"
+#include "server/documents.h"
 #include "server/http/http_support.h"
 #include "server/jobs/snapshot.h"
 
@@ -18,7 +19,6 @@ namespace lookout::server {
 namespace {
 
 using nlohmann::json;
-constexpr const char* kGeoJson = "application/geo+json";
 constexpr int kPage = 500;
 
 std::string base_url(const Request& request) {

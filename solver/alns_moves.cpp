@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/index.h"
+
 namespace lookout::solver {
 namespace {
 
@@ -17,7 +19,6 @@ constexpr double kRelatedRandomness = 6;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
 int gene_count(const RoundOrders& orders) {
     int count = 0;

@@ -1,11 +1,8 @@
 #include "solver/insertion_slots.h"
 
+#include "solver/index.h"
+
 namespace lookout::solver {
-namespace {
-
-std::size_t idx(int i) { return static_cast<std::size_t>(i); }
-
-}  // namespace
 
 InsertionSlots::InsertionSlots(const Neighbours& neighbours, int rounds, int nodes)
     : neighbours_(neighbours), nodes_(nodes), slots_(idx(rounds) * idx(nodes)), version_(idx(rounds), 0) {}

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <numeric>
 
+#include "solver/index.h"
 #include "solver/insertion_slots.h"
 #include "solver/split.h"
 
@@ -18,7 +19,6 @@ constexpr double kGainEpsKm = 1e-9;
 // leg: a slightly longer tour can cut into cheaper sorties.
 constexpr double kScreenShare = 0.15;
 
-std::size_t idx(int i) { return static_cast<std::size_t>(i); }
 
 }  // namespace
 

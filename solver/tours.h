@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "solver/giant_tour.h"
+#include "solver/index.h"
 
 namespace lookout::solver {
 
@@ -57,7 +58,6 @@ class Tours {
     void restore(int round, std::vector<int> tour);
 
   private:
-    static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
     void reindex(int round, int from, int to);
 
     const Instance* instance_;
