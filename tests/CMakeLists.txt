@@ -1,12 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Test files batched into one compiler run each (a cold build's time; ccache keeps one
-# file per run faster between commits): names in a file's anonymous namespace must then
-# differ from those of the other test files of its layer.
-option(LOOKOUT_UNITY_TESTS "Compile the test executables as unity builds" OFF)
-set(LOOKOUT_UNITY_TESTS_BATCH 8 CACHE STRING "Test files per unity batch")
-
 # One executable per layer (solver_tests, api_tests, db_tests, server_tests): a failure
 # names its layer. Sources are every .cpp in tests/<layer>/; helpers live in tests/support/.
 function(lookout_test_suite layer)
@@ -19,11 +13,12 @@ function(lookout_test_suite layer)
     target_compile_definitions(${layer}_tests PRIVATE
         LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         LOOKOUT_BINARY="$<TARGET_FILE:lookout>")
-    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer} ${LOOKOUT_${layer}_TEST_PROPERTIES})
-    # Each test file parses GoogleTest, nlohmann/json and often httplib for a few lines
-    # of its own: a unity build (scripts/test) parses them once per batch of files.
-    set_target_properties(${layer}_tests PROPERTIES UNITY_BUILD ${LOOKOUT_UNITY_TESTS}
-                          UNITY_BUILD_BATCH_SIZE ${LOOKOUT_UNITY_TESTS_BATCH})
+    gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${LOOKOUT_${layer}_TEST_FILTER}"
+                         PROPERTIES LABELS ${layer} ${LOOKOUT_${layer}_TEST_PROPERTIES})
+    # The tests' own code at -O1 in an optimised build: GoogleTest's expansions at -O3
+    # took a third of a cold build's compile time, and the code under test is the
+    # libraries, built as shipped.
+    target_compile_options(${layer}_tests PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
 endfunction()
 
 lookout_test_suite(solver lookout::solver)
@@ -41,6 +36,11 @@ lookout_test_suite(db lookout::db)
 if(TARGET db_tests)
     set_target_properties(db_tests PROPERTIES UNITY_BUILD OFF)
 endif()
+# The server tests run once on SQLite and once on PostgreSQL (below). A test of one backend
+# only (LOOKOUT_SQLITE_ONLY / LOOKOUT_POSTGRES_ONLY in tests/support/test_server.h) is
+# registered only where it runs, so that ctest lists no skips.
+set(LOOKOUT_server_TEST_FILTER "-Replicas.*:PostgresOutage.*")
+set(LOOKOUT_server_postgresql_TEST_FILTER "-AppLock.SecondAppOnTheSameDatabaseIsRefused")
 lookout_test_suite(server lookout::server)
 # The view tests set spdlog's level: with the library's definitions its headers are
 # declarations only, not the whole logger compiled into each file (~12 s each).
@@ -116,10 +116,20 @@ set_tests_properties(gis_qgis_check PROPERTIES LABELS gis SKIP_RETURN_CODE 77 TI
 # two variables) into words, so they are set by an include file ctest reads after the
 # discovered list.
 if(TARGET server_tests)
-    gtest_discover_tests(server_tests TEST_PREFIX "postgresql." TEST_LIST server_tests_postgresql DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(server_tests TEST_PREFIX "postgresql." TEST_LIST server_tests_postgresql DISCOVERY_TIMEOUT 60
+                         TEST_FILTER "${LOOKOUT_server_postgresql_TEST_FILTER}")
+    # A test that runs on SQLite too gets the label postgres_copy besides (the sanitizer
+    # stage of scripts/test leaves those out; tests of PostgreSQL alone keep only
+    # server;postgres).
     file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/server_tests_postgresql.cmake
         "foreach(test IN LISTS server_tests_postgresql)\n"
-        "  set_tests_properties(\${test} PROPERTIES LABELS [==[server;postgres]==] FIXTURES_REQUIRED postgres\n"
+        "  string(REGEX REPLACE [==[^postgresql\\.]==] [==[]==] on_sqlite \${test})\n"
+        "  set(labels [==[server;postgres]==])\n"
+        "  list(FIND server_tests_TESTS \${on_sqlite} at)\n"
+        "  if(NOT at EQUAL -1)\n"
+        "    list(APPEND labels postgres_copy)\n"
+        "  endif()\n"
+        "  set_tests_properties(\${test} PROPERTIES LABELS \"\${labels}\" FIXTURES_REQUIRED postgres\n"
         "    ENVIRONMENT [==[LOOKOUT_TEST_BACKEND=postgresql;LOOKOUT_TEST_POSTGRES_DIR=${LOOKOUT_TEST_POSTGRES_DIR}]==])\n"
         "endforeach()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/server_tests_postgresql.cmake)

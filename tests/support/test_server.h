@@ -60,12 +60,15 @@ inline std::string test_database(const std::string& sqlite_path) {
 }
 
 // For a test that is about SQLite files by construction (the lock file, a read-only
-// file, a full disk): on PostgreSQL it skips, saying why.
+// file, a full disk): on PostgreSQL it skips, saying why. ctest does not register it in
+// the postgresql.* copy at all (tests/CMakeLists.txt lists it), so a skip there means
+// that list lacks it.
 #define LOOKOUT_SQLITE_ONLY(why) \
     if (::lookout::testing::testing_postgres()) GTEST_SKIP() << "about SQLite files only: " << why
 
 // For a test of replicas sharing one database, which only PostgreSQL allows: it runs in
-// the postgresql.* registration and skips in the SQLite one, saying so.
+// the postgresql.* registration, and a direct run of server_tests on SQLite skips it
+// (ctest registers it only as postgresql.*, by the list in tests/CMakeLists.txt).
 #define LOOKOUT_POSTGRES_ONLY(why) \
     if (!::lookout::testing::testing_postgres()) GTEST_SKIP() << "runs as postgresql.*: " << why
 
