@@ -15,9 +15,9 @@ function(lookout_test_suite layer)
         LOOKOUT_BINARY="$<TARGET_FILE:lookout>")
     gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${LOOKOUT_${layer}_TEST_FILTER}"
                          PROPERTIES LABELS ${layer} ${LOOKOUT_${layer}_TEST_PROPERTIES})
-    # The tests' own code at -O1 in an optimised build: GoogleTest's expansions at -O3
-    # took a third of a cold build's compile time, and the code under test is the
-    # libraries, built as shipped.
+    # The tests' own code at -O1 in an optimised build: the test executables were a third
+    # of a cold build's compile time, and a batch of them compiles in two thirds of the
+    # time at -O1 than at -O3; the code under test is the libraries, built as shipped.
     target_compile_options(${layer}_tests PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
 endfunction()
 
