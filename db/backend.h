@@ -37,7 +37,6 @@ class ConnectionBackend {
     virtual ~ConnectionBackend() = default;
     virtual void exec(const char* sql) = 0;
     virtual std::unique_ptr<StatementBackend> prepare(std::string_view sql) = 0;
-    virtual std::int64_t last_insert_rowid() const = 0;
     virtual int changes() const = 0;
     virtual bool autocommit() const = 0;
     virtual bool needs_reopen() const = 0;

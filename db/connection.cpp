@@ -70,7 +70,6 @@ Connection::~Connection() {
 
 void Connection::exec(const char* sql) { backend_->exec(sql); }
 
-std::int64_t Connection::last_insert_rowid() const { return backend_->last_insert_rowid(); }
 
 int Connection::changes() const { return backend_->changes(); }
 

@@ -125,8 +125,6 @@ class Connection {
     // (pragmas, migrations, BEGIN/COMMIT); everything with values goes through Statement.
     void exec(const char* sql);
     void exec(const std::string& sql) { exec(sql.c_str()); }
-    // SQLite only (throws std::logic_error on PostgreSQL): inserts use RETURNING id.
-    std::int64_t last_insert_rowid() const;
     // Rows changed by the last INSERT, UPDATE or DELETE.
     int changes() const;
     // True outside any explicit transaction.

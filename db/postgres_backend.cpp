@@ -181,9 +181,6 @@ class PostgresConnection final : public ConnectionBackend {
 
     std::unique_ptr<StatementBackend> prepare(std::string_view sql) override;
 
-    std::int64_t last_insert_rowid() const override {
-        throw std::logic_error("last_insert_rowid() is SQLite's; on PostgreSQL an INSERT returns its id (RETURNING id)");
-    }
     int changes() const override { return changes_; }
     bool autocommit() const override {
         const auto status = PQtransactionStatus(conn_);

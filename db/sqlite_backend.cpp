@@ -97,7 +97,6 @@ class SqliteConnection final : public ConnectionBackend {
 
     std::unique_ptr<StatementBackend> prepare(std::string_view sql) override;
 
-    std::int64_t last_insert_rowid() const override { return sqlite3_last_insert_rowid(db_); }
     int changes() const override { return sqlite3_changes(db_); }
     bool autocommit() const override { return sqlite3_get_autocommit(db_) != 0; }
     bool needs_reopen() const override { return broken_ || sqlite3_db_readonly(db_, "main") == 1; }

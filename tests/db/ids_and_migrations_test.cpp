@@ -175,7 +175,7 @@ TEST(MigrationFromVersion1, KeepsDataKeysAndIndexes) {
     connection.exec("DELETE FROM points WHERE id = 4; DELETE FROM plans WHERE id = 4; DELETE FROM forests WHERE id = 3");
     connection.exec("INSERT INTO forests (name, crs, base_x, base_y, rounds, created_at, updated_at) "
                     "VALUES ('probe', 'planar', 0, 0, 1, 't', 't')");
-    EXPECT_EQ(connection.last_insert_rowid(), 3);
+    EXPECT_EQ(scalar(connection, "SELECT max(id) FROM forests"), 3);
     connection.exec("DELETE FROM forests WHERE id = 3");
 
     migrate(connection);

@@ -142,12 +142,11 @@ TEST(Connection, APathIsSqliteWithItsPathAsLocation) {
     EXPECT_FALSE(is_postgres_location(connection.location()));
 }
 
-TEST(Statement, InsertReturningGivesTheIdAsLastInsertRowidDoes) {
+TEST(Statement, InsertReturningGivesTheId) {
     testing::TempDir dir;
     Connection connection(dir.file("x.db"));
     connection.exec("CREATE TABLE t (id INTEGER PRIMARY KEY AUTOINCREMENT, v TEXT)");
     Statement(connection, "INSERT INTO t (v) VALUES (?)").bind(1, "a").run();
-    EXPECT_EQ(connection.last_insert_rowid(), 1);
     Statement insert(connection, "INSERT INTO t (v) VALUES (?) RETURNING id");
     insert.bind(1, "b");
     ASSERT_TRUE(insert.step());
