@@ -11,7 +11,7 @@ namespace {
 
 // route.svg's round colours as KML aabbggrr.
 constexpr std::array<const char*, 8> kKmlRoundColours = {"ffb4771f", "ff2827d6", "ff2ca02c", "ff0e7fff",
-                                                      "ffbd6794", "ff4b568c", "ffc277e3", "ffcfbe17"};
+                                                         "ffbd6794", "ff4b568c", "ffc277e3", "ffcfbe17"};
 
 std::string tuple(solver::Coord at, double alt_m) {
     std::string out = format_number(at.x, "%.8f");

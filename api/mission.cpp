@@ -57,7 +57,6 @@ json simple_item(int jump_id, int command, std::vector<json> params, double alt_
             {"AltitudeMode", kAltitudeModeRelative}};
 }
 
-
 std::string wpl_line(int index, bool current, int frame, int command, solver::Coord at, double alt_m) {
     std::string line = std::to_string(index);
     for (const std::string& field : {std::string(current ? "1" : "0"), std::to_string(frame), std::to_string(command),

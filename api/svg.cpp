@@ -22,7 +22,7 @@ constexpr double kMarginPx = 16;
 constexpr double kLegendRowPx = 22;
 // Tableau 10: distinct on white and for the common colour-vision deficiencies.
 constexpr std::array<const char*, 8> kSvgRoundColours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                                      "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+                                                         "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 // Sorties after the first of a round are dashed so that they stay apart in one colour.
 constexpr std::array<const char*, 4> kSortieDashes = {"10 4", "3 3", "12 4 3 4", "6 2"};
 // Above this many points the names stay in the <title>s only; labels would overlap.
@@ -35,11 +35,7 @@ std::string fixed(double value, int decimals) {
 }
 std::string px(double value) { return fixed(value, 1); }
 // Enough digits that a client inverting the projection lands within centimetres.
-std::string precise(double value) {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.10g", value);
-    return buffer;
-}
+std::string precise(double value) { return format_number(value, "%.10g"); }
 // Path commands. Appending instead of "M" + std::string sidesteps GCC 12's false
 // -Wrestrict warning on operator+(const char*, std::string&&).
 std::string path_command(char command, double u, double v) {
